@@ -82,7 +82,7 @@ class FuzzyController(_SlipLoop):
         self.cut_target_factor = gain(g, "cut_target_factor", 2.0, low=1.0)
         self.loop_gain = gain(g, "loop_gain", 0.05)
         self.torque_gain_min = gain(g, "torque_gain_min", 20.0)
-        self.torque_gain_max = gain(g, "torque_gain_max", 200.0)
+        self.torque_gain_max = gain(g, "torque_gain_max", 60.0)
         self.rate_scale = gain(g, "rate_scale", 300.0, low=1e-9)
         self.rate_filter_time = gain(g, "rate_filter_time", 0.01)
         no_extra_gains(g, "fuzzy")
@@ -101,6 +101,10 @@ class FuzzyController(_SlipLoop):
         self._rate = [0.0] * 4
         self._primed = False
         self.torque_gain = [self.torque_gain_min] * 4
+        # F_hat through 0.1 s, frozen under a cut: the force before a friction change
+        self._a_slow = 1.0 - math.exp(-ts / 0.1)
+        self._f_slow = [0.0] * 4
+        self._rescale: list[tuple[float, float] | None] = [None] * 4
 
     def update(self, m: Measurements) -> Sequence[float]:
         obs = self.obs
@@ -111,11 +115,25 @@ class FuzzyController(_SlipLoop):
         info = self.info
         for i in range(4):
             xs = math.exp(self._ln[i])
+            f_now = obs.force[i]
             if self.protection.cut_now[i]:
                 # last sample cut this axle: it ran past the peak, so the peak lies below
                 self._ln[i] = min(self._ln[i], math.log(max(obs.creepage[i], xs)))
+                if self._rescale[i] is None:  # the episode's first cut: remember the force
+                    self._rescale[i] = (self._ln[i], self._f_slow[i])
                 self._ln[i] -= math.log(self.cut_target_factor)
                 obs.forget_slope(i)
+                # the slope is unknown until the lock-in has settled again: the cautious gain
+                self.torque_gain[i] = self.torque_gain_min
+            elif self._rescale[i] is not None and m.t >= self.protection.hold_until[i]:
+                # the cut's hold is over and F_hat has settled at the new adhesion: the peak
+                # creepage scales with the friction (Kalker-SHE exactly, Polach roughly), so
+                # take the target before the cut times the force ratio if that is lower
+                ln0, f0 = self._rescale[i]
+                self._rescale[i] = None
+                ratio = f_now / f0 if f0 > 0.0 else 1.0
+                if 0.0 < ratio < 1.0 / self.cut_target_factor:
+                    self._ln[i] = min(self._ln[i], ln0 + math.log(ratio))
             else:
                 xi_now = max(obs.creepage[i], 0.1 * xs)
                 eta = obs.slope_elasticity(i, xi_now, 0.002)
@@ -129,6 +147,8 @@ class FuzzyController(_SlipLoop):
                     self.torque_gain[i] = min(self.torque_gain_max, max(self.torque_gain_min, gk))
             self._ln[i] = min(max(self._ln[i], lo), hi)
             self.target[i] = math.exp(self._ln[i])
+            if not self.protection.cut_now[i] and self.protection.cap[i] == math.inf:
+                self._f_slow[i] += self._a_slow * (f_now - self._f_slow[i])
         xi = obs.creepage
         primed = self._primed
         for i in range(4):

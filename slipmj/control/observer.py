@@ -56,6 +56,8 @@ class AxleObserver:
         slip_filter_time: float = 0.01,
         force_filter_time: float = 0.005,
         accel_filter_time: float = 0.005,
+        fast_accel_filter_time: float = 0.003,
+        rail_filter_time: float = 0.02,
         slope_memory: float = 0.3,
         min_rail_speed: float = 0.05,
         dither_frequency: float = 3.0,
@@ -69,7 +71,16 @@ class AxleObserver:
         self._tau_f = max(force_filter_time, ts)
         self._a_f = _lowpass(ts, self._tau_f)
         self._a_acc = _lowpass(ts, accel_filter_time)
+        self._a_fast = _lowpass(ts, fast_accel_filter_time)
+        # rail speed: a fading-memory alpha-beta tracker (discounted least squares of a
+        # constant-acceleration model, Brookner, Tracking and Kalman Filtering Made Easy,
+        # Wiley 1998, ch. 1.2.6: alpha = 1 - lam^2, beta = (1 - lam)^2): the rail's large
+        # inertia keeps its acceleration slow, so this removes the rail encoder's noise
+        # from every axle's slip without lagging a ramp
+        lam = math.exp(-ts / rail_filter_time) if rail_filter_time > 0 else 0.0
+        self._rail_ab = (1.0 - lam * lam, (1.0 - lam) ** 2)
         self._a_lock = _lowpass(ts, slope_memory)
+        self._settle = int(round(slope_memory / ts))  # samples a fresh lock-in needs
         # at most an eighth of the sample rate, so a period has 8 samples
         self.dither_frequency = min(dither_frequency, 0.125 / ts)
         self._a_hp = 1.0 / (1.0 + 2.0 * math.pi * self.dither_frequency / 4.0 * ts)
@@ -85,12 +96,16 @@ class AxleObserver:
         self.rolling_speed = [0.0] * 4  # |R omega_5| [m/s], floored
         self.force = [0.0] * 4  # F_hat [N]
         self.accel = [0.0] * 4  # slip acceleration [m/s^2]
+        self.accel_fast = [0.0] * 4  # the same through short filters [m/s^2]
+        self._fast = [0.0] * 4  # slip through the short filter [m/s]
+        self._rail = [0.0, 0.0]  # tracked rail speed [rad/s] and acceleration [rad/s^2]
         self.elasticity = [1.0] * 4
         self.bias = [0.0] * 4  # learnt creepage offset [1]
         self._t_lp = [0.0] * 4
         self._w_lp = [0.0] * 4
         self._f_raw = [0.0] * 4
         self._lock = [[0.0, 0.0, 0.0, 0.0] for _ in range(4)]  # F sin, F cos, xi sin, xi cos
+        self._fresh = [0] * 4  # samples until a forgotten slope is trusted again
         self._hp_f = [0.0] * 4
         self._hp_x = [0.0] * 4
         self._prev_xi = [0.0] * 4
@@ -104,17 +119,30 @@ class AxleObserver:
         a_s, a_f, a_acc = self._a_slip, self._a_f, self._a_acc
         a_l, a_hp = self._a_lock, self._a_hp
         sn, cs = math.sin(self.phase), math.cos(self.phase)
+        rail = self._rail
+        if not self.primed:
+            rail[0], rail[1] = m.omega_rail, 0.0
+        else:
+            al, be = self._rail_ab
+            pred = rail[0] + ts * rail[1]
+            res = m.omega_rail - pred
+            rail[0] = pred + al * res
+            rail[1] += be * res / ts
+        om5 = rail[0]
+        a_fast = self._a_fast
         for i in range(4):
             r = info.wheel_radius[i]
             big_r = info.rail_radius[i]
             om = m.omega_wheel[i]
-            v = abs(big_r * m.omega_rail)
+            v = abs(big_r * om5)
             vf = v if v > self.vmin else self.vmin
-            w = r * om - big_r * m.omega_rail
+            w = r * om - big_r * om5
             tq = m.torque_delivered[i]
             if not self.primed:
                 self.slip[i] = w
+                self._fast[i] = w
                 self.accel[i] = 0.0
+                self.accel_fast[i] = 0.0
                 self._t_lp[i] = tq
                 self._w_lp[i] = om
                 self._f_raw[i] = tq / r
@@ -125,6 +153,9 @@ class AxleObserver:
             prev_slip = self.slip[i]
             self.slip[i] += a_s * (w - prev_slip)
             self.accel[i] += a_acc * ((self.slip[i] - prev_slip) / ts - self.accel[i])
+            prev_fast = self._fast[i]
+            self._fast[i] += a_fast * (w - prev_fast)
+            self.accel_fast[i] += a_fast * ((self._fast[i] - prev_fast) / ts - self.accel_fast[i])
             self.rolling_speed[i] = vf
             raw_xi = self.slip[i] / vf
             if abs(tq) < self.coast_torque and abs(self.accel[i]) < 1.0 and v > 1.0:
@@ -140,6 +171,8 @@ class AxleObserver:
             hx = self._hp_x[i] = a_hp * (self._hp_x[i] + self.creepage[i] - self._prev_xi[i])
             self._prev_xi[i] = self.creepage[i]
             self._prev_f[i] = self.force[i]
+            if self._fresh[i]:
+                self._fresh[i] -= 1
             lk = self._lock[i]
             lk[0] += a_l * (hf * sn - lk[0])
             lk[1] += a_l * (hf * cs - lk[1])
@@ -151,6 +184,8 @@ class AxleObserver:
     def slope_elasticity(self, i: int, xi_ref: float, min_excitation: float) -> float | None:
         """eta = (dF/dxi) xi_ref / F_hat on axle i, or None while the creepage has moved too
         little (RMS increment sum below ``min_excitation`` x xi_ref) to tell."""
+        if self._fresh[i]:
+            return None  # forgotten since less than slope_memory: still the transient's
         fs, fc, xs, xc = self._lock[i]
         mag2 = xs * xs + xc * xc
         if mag2 <= (min_excitation * xi_ref) ** 2:
@@ -163,6 +198,7 @@ class AxleObserver:
 
     def forget_slope(self, i: int) -> None:
         self._lock[i] = [0.0, 0.0, 0.0, 0.0]
+        self._fresh[i] = self._settle
 
 
 class Protection:
@@ -172,21 +208,25 @@ class Protection:
         self,
         info: RigInfo,
         *,
-        cut_slip_acceleration: float = 4.0,
+        cut_slip_acceleration: float = 3.0,
+        cut_fast_acceleration: float = 12.0,
         cut_slip: float = 4.0,
         cut_depth: float = 0.3,
         cut_ratio: float = 0.75,
         cut_hold: float = 0.05,
         cut_release: float = 10.0,
+        cut_kick: float = 1.0,
         windup_margin: float = 0.2,
     ) -> None:
         self.info = info
         self.cut_slip_acceleration = cut_slip_acceleration  # [m/s^2]
+        self.cut_fast_acceleration = cut_fast_acceleration  # [m/s^2]
         self.cut_slip = cut_slip  # [1] creepage as a multiple of the slip target
         self.cut_depth = cut_depth  # [1]
         self.cut_ratio = cut_ratio  # [1]
         self.cut_hold = cut_hold  # [s]
         self.cut_release = cut_release  # [N m/s]
+        self.cut_kick = cut_kick  # [1]
         self.windup_margin = windup_margin  # [N m]
         self.reset()
 
@@ -195,6 +235,7 @@ class Protection:
         self.hold_until = [-math.inf] * 4
         self.cuts = [0] * 4
         self.cut_now = [False] * 4
+        self.limited = [0.0] * 4  # the commands after the limits, before the kick [N m]
 
     def sliding(self, obs: AxleObserver, i: int, xi_target: float) -> bool:
         """Whether axle i's slip runs away: accelerating, or far past the target and not
@@ -203,6 +244,9 @@ class Protection:
         # large slip alone is not enough: a wrong nominal radius offsets the measured
         # creepage by a constant (7 % for 4 mm on 60 mm) that grows as slip velocity with
         # speed; a runaway past the peak also accelerates
+        fast = self.cut_fast_acceleration
+        if fast > 0.0 and obs.accel_fast[i] > fast:
+            return True
         return acc > self.cut_slip_acceleration or (
             acc > 0.5 * self.cut_slip_acceleration and obs.creepage[i] > self.cut_slip * xi_target
         )
@@ -244,5 +288,15 @@ class Protection:
                 x *= max(0.0, (w_max - om) / (0.02 * w_max))
             avail = m.torque_available[i] + self.windup_margin
             x = max(-avail, min(avail, x))
-            out[i] = max(-info.torque_max, min(info.torque_max, x))
+            x = max(-info.torque_max, min(info.torque_max, x))
+            self.limited[i] = x
+            if self.cut_kick > 0.0 and self.cap[i] < math.inf:
+                # the drive lags the cap (its torque rise): command below the cap by
+                # cut_kick x the delivered torque's excess, so the torque is down in a few
+                # samples instead of a few rise times (never below 0, never above the cap;
+                # the loops' anti-windup sees ``limited``, not this)
+                excess = m.torque_delivered[i] - self.cap[i]
+                if excess > 0.0:
+                    x = max(0.0, min(x, self.cap[i] - self.cut_kick * excess))
+            out[i] = x
         return out

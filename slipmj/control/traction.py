@@ -65,6 +65,8 @@ OBSERVER_GAINS = (
     "slip_filter_time",
     "force_filter_time",
     "accel_filter_time",
+    "fast_accel_filter_time",
+    "rail_filter_time",
     "slope_memory",
     "min_rail_speed",
     "coast_torque",
@@ -72,11 +74,13 @@ OBSERVER_GAINS = (
 )
 PROTECTION_GAINS = (
     "cut_slip_acceleration",
+    "cut_fast_acceleration",
     "cut_slip",
     "cut_depth",
     "cut_ratio",
     "cut_hold",
     "cut_release",
+    "cut_kick",
     "windup_margin",
 )
 
@@ -141,9 +145,10 @@ class _SlipLoop:
 
     def _finish(self, m: Measurements, group_cmd: list[float], dither: float = 0.0) -> list[float]:
         out = self.protection.limit(m, self.obs, group_cmd, self.target)
+        lim = self.protection.limited
         # anti-windup: a loop's integrator never sits above what its axles can get
         for g in self.info.groups:
-            top = max(out[i] for i in g)
+            top = max(lim[i] for i in g)
             for i in g:
                 if self.group_torque[i] > top:
                     self.group_torque[i] = top
