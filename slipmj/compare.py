@@ -28,6 +28,7 @@ from slipmj.errors import InputError
 SHIPPED = ("fuzzy", "pi", "peak-seeking", "paper-fuzzy")
 MECHANISMS = (("axle", "least-slip"), ("bogie", "least-slip"), ("vehicle", "least-slip"))
 COLUMNS = (
+    "model",
     "scenario",
     "controller",
     "mechanism",
@@ -76,6 +77,8 @@ def run_one(job: tuple) -> tuple[dict, dict]:
         return float(fn(vals)) if vals else None
 
     row = {
+        "model": model,
+        "t_end": float(r.series["t"][-1]),
         "scenario": cfg.scenario.name,
         "controller": controller if isinstance(controller, str) else str(controller),
         "mechanism": mode,
@@ -156,7 +159,9 @@ def write_table(rows: list[dict], out: Path) -> None:
     (out / "comparison.md").write_text("\n".join(lines) + "\n")
 
 
-def write_figures(figs: dict[str, list[tuple[str, dict]]], out: Path) -> list[Path]:
+def write_figures(
+    figs: dict[str, list[tuple[str, dict]]], out: Path, model: str = "reference"
+) -> list[Path]:
     """One PNG per scenario: rail speed, slip velocity and torque of the first disturbed
     axle, every controller overlaid."""
     import matplotlib
@@ -179,7 +184,7 @@ def write_figures(figs: dict[str, list[tuple[str, dict]]], out: Path) -> list[Pa
         ax[2].set_ylabel(f"torque, axle {axle} [N·m]")
         ax[2].set_xlabel("t [s]")
         ax[0].legend(loc="lower right", fontsize=8)
-        ax[0].set_title(f"{scenario}: controllers per axle (reference model)")
+        ax[0].set_title(f"{scenario}: controllers per axle ({model} model)")
         for a in ax:
             a.grid(alpha=0.3)
         fig.tight_layout()
@@ -223,16 +228,47 @@ def compare(
         for c in controllers
         for m, sel in mechanisms
     ]
-    rows: list[dict] = []
+    results = run_many(todo, jobs=jobs, progress=progress)
+    rows = [row for row, _ in results]
     figs: dict[str, list[tuple[str, dict]]] = {}
+    for row, fig in results:
+        if fig is not None and row["mechanism"] == mechanisms[0][0]:
+            figs.setdefault(row["scenario"], []).append((row["controller"], fig))
+    for items in figs.values():
+        items.sort(key=lambda x: x[0])
+    write_table(rows, out)
+    write_figures(figs, out, model)
+    return rows
+
+
+def _failed_row(job: tuple, exc: Exception) -> dict:
+    scenario, controller, mode, selection, model, _law, t_end = job
+    row = {k: None for k in COLUMNS}
+    row.update(
+        model=model,
+        scenario=Path(str(scenario)).stem,
+        controller=controller if isinstance(controller, str) else str(controller),
+        mechanism=mode,
+        selection=selection if mode in ("bogie", "vehicle") else "",
+        status=f"error: {type(exc).__name__}: {exc}"[:120],
+        t_end=t_end,
+    )
+    return row
+
+
+def run_many(todo: list[tuple], *, jobs: int | None = None, progress: bool = True) -> list:
+    """Every job of ``todo`` (the tuples :func:`run_one` takes) in one process pool, with a
+    progress bar; returns the (row, figure data) pairs in the order of ``todo``."""
+    results: list = [None] * len(todo)
     t0 = time.perf_counter()
     with ProcessPoolExecutor(max_workers=jobs or os.cpu_count() or 1) as pool:
-        futures = [pool.submit(run_one, job) for job in todo]
+        futures = {pool.submit(run_one, job): k for k, job in enumerate(todo)}
         for n, fut in enumerate(as_completed(futures), 1):
-            row, fig = fut.result()
-            rows.append(row)
-            if row["mechanism"] == mechanisms[0][0]:
-                figs.setdefault(row["scenario"], []).append((row["controller"], fig))
+            job = todo[futures[fut]]
+            try:
+                results[futures[fut]] = fut.result()
+            except Exception as exc:  # one failed run is a row of the table, not the end
+                results[futures[fut]] = (_failed_row(job, exc), None)
             if progress:
                 k = int(30 * n / len(todo))
                 sys.stderr.write(
@@ -242,11 +278,7 @@ def compare(
                 sys.stderr.flush()
     if progress:
         sys.stderr.write("\n")
-    for items in figs.values():
-        items.sort(key=lambda x: x[0])
-    write_table(rows, out)
-    write_figures(figs, out)
-    return rows
+    return results
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -181,6 +181,11 @@ class AxleObserver:
         self.primed = True
         self.phase += 2.0 * math.pi * self.dither_frequency * ts
 
+    @property
+    def omega_filtered(self) -> list[float]:
+        """The wheel speeds through the force filter's low-pass [rad/s] (4)."""
+        return self._w_lp
+
     def slope_elasticity(self, i: int, xi_ref: float, min_excitation: float) -> float | None:
         """eta = (dF/dxi) xi_ref / F_hat on axle i, or None while the creepage has moved too
         little (RMS increment sum below ``min_excitation`` x xi_ref) to tell."""

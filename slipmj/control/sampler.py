@@ -20,6 +20,7 @@ from collections.abc import Callable, Sequence
 
 from slipmj.control.adaptive import FuzzyController
 from slipmj.control.mechanisms import GROUPS, SlipController
+from slipmj.control.seeking import PeakSeekingController
 from slipmj.control.signals import (
     DEFAULT_RISE_TIME,
     Actuator,
@@ -31,7 +32,6 @@ from slipmj.control.signals import (
 )
 from slipmj.control.traction import (
     OpenLoop,
-    PeakSeekingController,
     PiController,
     TractionController,
     gain,

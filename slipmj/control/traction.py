@@ -12,11 +12,9 @@ It is constructed with keyword gains (the scenario's ``[control]`` extra keys, o
 :mod:`slipmj.control.sampler` adds the sensors and the actuator around it. See
 ``examples/user_controller.py``.
 
-Shipped here: :class:`OpenLoop` (``none``), :class:`PiController` (``pi``: constant creepage,
-fixed target) and :class:`PeakSeekingController` (``peak-seeking``: extremum seeking on the
-estimated creep force, K. B. Ariyur & M. Krstic, Real-Time Optimization by Extremum-Seeking
-Control, Wiley 2003, ch. 1: a sinusoidal perturbation of the slip target, demodulation of the
-estimate's response, gradient ascent). The fuzzy controller is in
+Shipped here: :class:`OpenLoop` (``none``) and :class:`PiController` (``pi``: constant
+creepage, fixed target). ``peak-seeking`` (perturb-and-observe on the creep force around this
+PI loop) is in :mod:`slipmj.control.seeking`, the fuzzy controller in
 :mod:`slipmj.control.adaptive`.
 """
 
@@ -192,73 +190,6 @@ class PiController(_SlipLoop):
             k = group_driver(xi, g, self.info.selection)
             e = self.slip_target - xi[k]
             # incremental (velocity) form: no separate integrator to wind up
-            d = self.kp * (e - self._prev_e[g[0]]) + self.ki * ts * e
-            self._prev_e[g[0]] = e
-            for i in g:
-                self.group_torque[i] = max(0.0, self.group_torque[i] + d)
-                cmd[i] = self.group_torque[i]
-        for i in range(4):
-            if not any(i in g for g in self.info.groups):
-                cmd[i] = self.torque[i]
-        return self._finish(m, cmd)
-
-
-class PeakSeekingController(PiController):
-    """``peak-seeking``: the PI loop of :class:`PiController` around a slip target that an
-    extremum-seeking loop moves (Ariyur & Krstic 2003): ln xi* carries a sinusoidal
-    perturbation of ``dither`` (relative) at ``dither_frequency`` [Hz]; F_hat, high-passed,
-    times the perturbation, low-passed, estimates dF/d ln xi*; ln xi* climbs it at
-    ``seek_gain`` [1/s per unit normalised gradient], less a bias ``seek_bias`` that stops it
-    just short of the peak (where the normalised gradient equals the bias)."""
-
-    def __init__(self, **gains) -> None:
-        g = dict(gains)
-        self.dither = gain(g, "dither", 0.15)
-        self.dither_frequency = gain(g, "dither_frequency", 2.0, low=1e-6)
-        self.seek_gain = gain(g, "seek_gain", 4.0)
-        self.seek_bias = gain(g, "seek_bias", 0.05)
-        g.setdefault("slip_target", 1.0e-3)
-        super().__init__(**g)
-
-    def reset(self, info: RigInfo, torque: Sequence[float]) -> None:
-        super().reset(info, torque)
-        self._ln = [math.log(self.slip_target)] * 4
-        self._hp_prev = [0.0] * 4
-        self._hp = [0.0] * 4
-        self._grad = [0.0] * 4
-        self._t0 = None
-
-    def update(self, m: Measurements) -> Sequence[float]:
-        if self._t0 is None:
-            self._t0 = m.t
-        self.obs.update(m)
-        ts = m.sample_period
-        wd = 2.0 * math.pi * self.dither_frequency
-        phase = wd * (m.t - self._t0)
-        a_hp = 1.0 / (1.0 + wd * ts / 2.0)  # high-pass corner at the dither/2
-        a_lp = 1.0 - math.exp(-ts * wd / 4.0)
-        obs = self.obs
-        for i in range(4):
-            f = obs.force[i]
-            self._hp[i] = a_hp * (self._hp[i] + f - self._hp_prev[i])
-            self._hp_prev[i] = f
-            norm = max(abs(f), 1.0)
-            demod = self._hp[i] / norm * math.sin(phase) * 2.0 / max(self.dither, 1e-9)
-            self._grad[i] += a_lp * (demod - self._grad[i])
-            if self.protection.cut_now[i]:
-                self._ln[i] -= 0.7  # past the peak: halve the target at once
-                self._grad[i] = 0.0
-            else:
-                self._ln[i] += ts * self.seek_gain * (self._grad[i] - self.seek_bias)
-            self._ln[i] = min(max(self._ln[i], math.log(1e-5)), math.log(0.2))
-        for i in range(4):
-            self.target[i] = math.exp(self._ln[i] + self.dither * math.sin(phase))
-        # the PI loop on the moving target
-        xi = obs.creepage
-        cmd = [0.0] * 4
-        for g in self.info.groups:
-            k = group_driver(xi, g, self.info.selection)
-            e = self.target[k] - xi[k]
             d = self.kp * (e - self._prev_e[g[0]]) + self.ki * ts * e
             self._prev_e[g[0]] = e
             for i in g:

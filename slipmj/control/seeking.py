@@ -1,0 +1,151 @@
+"""``peak-seeking``: perturb-and-observe on the creep force, stepping the torque.
+
+Perturb-and-observe (P&O) is the hill climb of photovoltaic maximum-power-point tracking
+(N. Femia, G. Petrone, G. Spagnuolo, M. Vitelli, "Optimization of perturb and observe
+maximum power point tracking method", IEEE Trans. Power Electron. 20(4), 963-973, 2005):
+step the operating point, wait for the plant to settle, observe the objective, keep the
+direction while it pays and reverse when it does not. Here the operating point is each
+motor's torque and the objective the creep force, observed with the creepage it costs:
+
+- **The step is on the torque**, not on a slip target behind a PI loop (this controller's
+  first version perturbed a PI's target at 2 Hz; the PI, whose closed-loop time constant in
+  the linear region is (r dF/dxi) / ki ~ 1 s, could not follow, and the search walked the
+  target down). Below the adhesion peak a wheel at a held torque settles by itself in
+  tau = J V / (r^2 dF/dxi): 15-30 ms at eta = 0.1 and V = 100-200 m/s, so a period of
+  ``period`` = 0.15 s, measuring over the last ``period - settle_time`` = 0.1 s, sees the
+  settled response (Femia et al.'s first rule: the period outlasts the plant's settling).
+- **The observation** per window: the mean creep force by the disturbance observer
+  integrated over the window, F = (mean T_delivered - J (omega_end - omega_start) / window)
+  / r [N] (the encoder's speed error divided by 0.1 s, not by one sample), and the mean
+  measured creepage xi.
+- **The decision** stops where the last step's force gain per creepage spent falls to
+  ``min_elasticity``: the local elasticity eta = d ln F / d ln xi (1 on the linear branch,
+  0 at the peak; a law without a falling branch, SHE, has no peak to stop at). Step up if
+  ``min_elasticity`` |d ln xi| < |d ln F|, else down (the product form, not the ratio,
+  keeps a step whose creepage hardly moved from dividing noise by noise).
+- **The step size** follows the slope (the variable-step P&O of Femia et al.'s sec. V): up
+  by ``min_step`` + (``max_step`` - ``min_step``) (eta - eta_min) / (1 - eta_min) of the
+  torque (1 % near eta_min, 20 % on the linear branch), down by ``min_step``; at least
+  ``min_torque_step`` [N m] (Femia et al.'s second rule: a step moves the objective by more
+  than its noise: 1 % of T against a window-mean force noise of ~0.3 %).
+
+The protection (:class:`~slipmj.control.observer.Protection`) cuts a slip that accelerates:
+the search restarts from the cut torque with the smallest step. Mechanisms: each axle runs
+its own search; a group's command is its driving axle's torque (least-slip: the axle whose
+search carries the most), every axle getting at most its own.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+from slipmj.control.adaptive import _driver
+from slipmj.control.signals import Measurements, RigInfo
+from slipmj.control.traction import _SlipLoop, gain, no_extra_gains, split_gains
+from slipmj.errors import InputError
+
+
+class PeakSeekingController(_SlipLoop):
+    """``peak-seeking`` (see the module docstring). Gains: period [s], settle_time [s],
+    min_elasticity [1], min_step, max_step [1] (relative torque steps), min_torque_step
+    [N m]; and the observer's and protection's keys. Telemetry ``slip_target`` is the
+    creepage the search sits at (the last window's mean)."""
+
+    def __init__(self, **gains) -> None:
+        g = dict(gains)
+        obs, prot = split_gains(g)
+        self.period = gain(g, "period", 0.15, low=1e-6)
+        self.settle_time = gain(g, "settle_time", 0.05)
+        self.min_elasticity = gain(g, "min_elasticity", 0.1)
+        self.min_step = gain(g, "min_step", 0.01, low=1e-6)
+        self.max_step = gain(g, "max_step", 0.2, low=1e-6)
+        self.min_torque_step = gain(g, "min_torque_step", 0.02)
+        no_extra_gains(g, "peak-seeking")
+        if self.settle_time >= self.period:
+            raise InputError("[control]", "settle_time", self.settle_time, "< period")
+        if self.min_step > self.max_step:
+            raise InputError("[control]", "min_step", self.min_step, "<= max_step")
+        super().__init__(obs, prot)
+
+    def reset(self, info: RigInfo, torque: Sequence[float]) -> None:
+        super().reset(info, torque)
+        self.elasticity = [math.nan] * 4  # the last step's d ln F / d ln xi
+        self._reg = 0.01**2  # [1] a 1 % creepage change: the regularisation of eta
+        self._prev: list[tuple[float, float] | None] = [None] * 4  # (F [N], xi [1])
+        self._t0 = [0.0] * 4
+        self._n = [0] * 4
+        self._sum_t = [0.0] * 4
+        self._sum_x = [0.0] * 4
+        self._om0 = [0.0] * 4
+        self.target = [0.0] * 4
+
+    def _restart(self, i: int, t: float) -> None:
+        self._t0[i], self._n[i], self._sum_t[i], self._sum_x[i] = t, 0, 0.0, 0.0
+
+    def _window(self, i: int, m: Measurements) -> tuple[float, float] | None:
+        """Accumulate axle i's window; at the period's end, (mean F [N], mean xi [1])."""
+        obs = self.obs
+        age = m.t - self._t0[i]
+        if age < self.settle_time - 1e-12:
+            return None
+        if self._n[i] == 0:
+            self._om0[i] = obs.omega_filtered[i]
+        self._sum_t[i] += m.torque_delivered[i]
+        self._sum_x[i] += obs.creepage[i]
+        self._n[i] += 1
+        if age < self.period - 0.5 * m.sample_period:
+            return None
+        n = self._n[i]
+        span = n * m.sample_period
+        j, r = self.info.wheel_inertia[i], self.info.wheel_radius[i]
+        force = (self._sum_t[i] / n - j * (obs.omega_filtered[i] - self._om0[i]) / span) / r
+        return force, self._sum_x[i] / n
+
+    def _search(self, i: int, m: Measurements) -> None:
+        """One sample of axle i's P&O on its own torque ``group_torque[i]``."""
+        own = self.group_torque
+        if self.protection.cut_now[i] or self.protection.cap[i] < math.inf:
+            # a cut holds the torque down: restart from there, smallest step, climbing
+            own[i] = min(own[i], self.protection.limited[i])
+            self._prev[i] = None
+            self._restart(i, m.t)
+            return
+        obs = self._window(i, m)
+        if obs is None:
+            return
+        force, xi = obs
+        self.target[i] = xi
+        prev = self._prev[i]
+        if prev is None or min(prev[0], prev[1], force, xi) <= 0.0:
+            up, step = True, self.min_step  # nothing to compare yet (or not driving)
+        else:
+            d_f = math.log(force / prev[0])
+            d_x = math.log(xi / prev[1])
+            # eta = d ln F / d ln xi, regularised so that a step whose creepage hardly
+            # moved (the encoder's noise) does not divide noise by noise
+            eta = d_f * d_x / (d_x * d_x + self._reg)
+            self.elasticity[i] = eta
+            up = eta > self.min_elasticity
+            # the step shrinks as the slope flattens (a variable-step P&O, Femia et al.
+            # sec. V): full steps on the linear branch, the smallest near eta_min
+            frac = (eta - self.min_elasticity) / (1.0 - self.min_elasticity) if up else 0.0
+            step = self.min_step + (self.max_step - self.min_step) * min(1.0, frac)
+        self._prev[i] = (force, xi)
+        delta = max(step * own[i], self.min_torque_step)
+        own[i] = max(0.0, own[i] + (delta if up else -delta))
+        self._restart(i, m.t)
+
+    def update(self, m: Measurements) -> Sequence[float]:
+        self.obs.update(m)
+        for i in range(4):
+            self._search(i, m)
+        own = self.group_torque
+        cmd = list(self.torque)
+        xi = self.obs.creepage
+        for group in self.info.groups:
+            free = [i for i in group if self.protection.cap[i] == math.inf] or list(group)
+            k = _driver(own, xi, free, self.info.selection)
+            for i in group:
+                cmd[i] = min(own[i], own[k])
+        return self._finish(m, cmd)
