@@ -167,3 +167,54 @@ def test_rated_motor_no_windup_no_switching():
     assert s["control_torque_command_1"][late].max() <= 4.1 + 0.2 + 0.02 * 4.3
     jumps = (np.abs(np.diff(s["torque"][late], axis=0)) > 0.5).sum()
     assert jumps == 0
+
+
+def test_cli_prints_the_honest_utilisation(tmp_path, capsys):
+    # issue 11: the simulate line reports summary.adhesion.utilisation_mean (the force over
+    # the law's peak, averaged over the run), labelled as such, not the final sum F / sum mu N
+    # (which rewards a sliding SHE wheel); the number is read back from summary.json
+    import json
+    import re
+
+    from slipmj.cli import main
+
+    out = tmp_path / "r"
+    argv = ["simulate", "paper-case1", "--model", "reference", "--t-end", "0.5"]
+    assert main([*argv, "--out", str(out), "--no-rrd", "--quiet"]) == 0
+    line = capsys.readouterr().out
+    summary = json.loads((out / "summary.json").read_text())
+    found = re.search(r"use of available adhesion ([0-9.]+) \(run mean\)", line)
+    assert found, line
+    # printed to 3 decimals: equal to within the rounding
+    assert float(found.group(1)) == pytest.approx(
+        summary["adhesion"]["utilisation_mean"], abs=5e-4
+    )
+    assert "adhesion use" not in line
+
+
+def test_peak_seeking_finds_the_peak_at_constant_friction():
+    # paper-case1: SHE, mu = 0.3 on every axle, constant. The perturb-and-observe search
+    # stops where the law's elasticity d ln F / d ln xi falls to 0.1: computed from the law
+    # itself at the run's mean speed and load, F there is 0.9916 of the peak
+    from slipmj.contact import contact_coefficients
+    from slipmj.run.metrics import available_force
+
+    r = _run("paper-case1", "peak-seeking", 15.0)
+    cfg = r.config
+    s = r.series
+    t = s["t"]
+    use = s["creep_force"] / available_force(cfg, t, s["omega_rail"], s["normal_load"])
+    k = t > 8.0  # after the start transient (the search climbs from 3 N m in ~5 s)
+    ax = cfg.params.axles[0]
+    v = float(ax.rail_radius * s["omega_rail"][k].mean())
+    law, contact = cfg.creep_law, contact_coefficients(cfg.params)[0]
+    xi = np.geomspace(1e-6, 0.05, 20000)
+    f = np.array([law(x * v, v, ax.normal_load, ax.friction, contact)[0] for x in xi])
+    el = np.gradient(np.log(f), np.log(xi))
+    expected = f[np.flatnonzero(el < 0.1)[0]] / f.max()
+    # measured 0.99 (10-30 s); the search steps 1 % of the torque around the point, so
+    # 2 % below it is where it would have lost the peak
+    assert use[k].mean(axis=0).min() >= expected - 0.02
+    # and it does not run past it: slip velocity stays within the peak's (0.35 m/s)
+    slip = np.abs(s["omega_wheel"][k] * ax.wheel_radius - s["omega_rail"][k, None] * ax.rail_radius)
+    assert slip.max() <= 0.5

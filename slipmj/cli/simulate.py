@@ -151,7 +151,9 @@ def cmd_simulate(args) -> int:
         print(
             f"{path}: ok; omega_rail = {s['omega_rail_end']:.2f} rad/s "
             f"(eq 56: {s['omega_rail_eq56']:.1f}), sliding axles: {sliding}, "
-            f"adhesion use {s['adhesion_utilization']:.3f}, "
+            # the honest metric (issue 11): creep force over the law's peak at each moment's
+            # friction, load and speed, time-averaged; not the final sum F / sum mu N
+            f"use of available adhesion {s['adhesion']['utilisation_mean']:.3f} (run mean), "
             f"motor rating {'EXCEEDED' if s['motor_rating_exceeded'] else 'ok'}; "
             f"{effort} ({s['solver']}) in {s['wall_time_s']:.1f} s{open_cmd}"
         )

@@ -231,7 +231,13 @@ class Protection:
         self.cut_ratio = cut_ratio  # [1]
         self.cut_hold = cut_hold  # [s]
         self.cut_release = cut_release  # [N m/s]
-        self.cut_kick = cut_kick  # [1]
+        # the kick makes up for the drive's lag within a sample: the deadbeat factor of a
+        # first-order rise, (1 - a) / a with a = 1 - exp(-Ts ln 9 / rise), at most cut_kick
+        # (1 kHz, 5 ms: a = 0.36, factor 1.8 -> 1); a drive that settles within one sample
+        # (50 Hz: a = 1.0) needs none: a kick there would be a whole sample without torque
+        rise = info.actuator_rise_time
+        a = 1.0 - math.exp(-info.sample_period * math.log(9.0) / rise) if rise > 0 else 1.0
+        self.cut_kick = min(cut_kick, (1.0 - a) / a) if a > 0 else cut_kick  # [1]
         self.windup_margin = windup_margin  # [N m]
         self.reset()
 

@@ -179,6 +179,7 @@ def rig_info(
     sample_rate: float,
     torque_max: float,
     max_wheel_speed: float = math.inf,
+    rise_time: float = 0.0,
 ) -> RigInfo:
     """The static facts of the rig a controller may know: nominal radii (the set's drawing
     values ``wheel.radius``, ``rail.radius``, not per-axle wear) and nominal inertias."""
@@ -194,6 +195,7 @@ def rig_info(
         groups=GROUPS[mode],
         selection=selection,
         mode=mode,
+        actuator_rise_time=rise_time,
     )
 
 
@@ -229,6 +231,6 @@ def make_sampler(config, controller=None) -> Sampler:
     # overspeed: the rated motor's synchronous speed (an ideal torque source has none)
     w_max = envelope.max_speed if envelope.enabled else math.inf
     info = rig_info(
-        config.params, ctl.mode, ctl.selection, ctl.sample_rate, DEFAULT_TORQUE_MAX, w_max
+        config.params, ctl.mode, ctl.selection, ctl.sample_rate, DEFAULT_TORQUE_MAX, w_max, rise
     )
     return Sampler(obj, info, encoder=spec, envelope=envelope, rise_time=rise, rail_speed=rail)

@@ -71,7 +71,8 @@ class RigInfo:
     worn wheel's); wheel_inertia [kg m^2] (4, nominal, wheel + rotor); torque_max [N m]
     (the command's absolute limit); max_wheel_speed [rad/s] (overspeed limit);
     groups: the mechanism's axle groups (0-based) sharing one loop; selection: which axle of a
-    group drives its command ("least-slip" or "largest-slip"); mode: the mechanism's name."""
+    group drives its command ("least-slip" or "largest-slip"); mode: the mechanism's name;
+    actuator_rise_time [s]: the drive's nominal 10-90 % torque rise (0: unknown or none)."""
 
     sample_period: float
     wheel_radius: tuple[float, float, float, float]
@@ -82,6 +83,7 @@ class RigInfo:
     groups: tuple[tuple[int, ...], ...]
     selection: str
     mode: str
+    actuator_rise_time: float = 0.0
 
 
 class Measurements(NamedTuple):
