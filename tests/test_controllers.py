@@ -186,9 +186,7 @@ def test_cli_prints_the_honest_utilisation(tmp_path, capsys):
     found = re.search(r"use of available adhesion ([0-9.]+) \(run mean\)", line)
     assert found, line
     # printed to 3 decimals: equal to within the rounding
-    assert float(found.group(1)) == pytest.approx(
-        summary["adhesion"]["utilisation_mean"], abs=5e-4
-    )
+    assert float(found.group(1)) == pytest.approx(summary["adhesion"]["utilisation_mean"], abs=5e-4)
     assert "adhesion use" not in line
 
 

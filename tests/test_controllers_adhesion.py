@@ -20,6 +20,8 @@ PEAK_SLIP = 0.5
 SLIDING_S = 0.2
 UTILISATION = 0.95
 STARTS = 2
+
+
 def _events(scenario, mode="axle", selection="least-slip", law=None, rate=None, model="reference"):
     cfg = resolve_run(
         scenario,
@@ -110,7 +112,9 @@ def test_peak_seeking_finds_the_peak_through_a_drop_polach():
 
     from slipmj.run.metrics import available_force
 
-    cfg = resolve_run("drop-axle2", model="reference", creep_law="polach", controller="peak-seeking")
+    cfg = resolve_run(
+        "drop-axle2", model="reference", creep_law="polach", controller="peak-seeking"
+    )
     r = simulate(cfg)
     assert r.status == "ok"
     s = r.series
