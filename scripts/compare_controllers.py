@@ -6,8 +6,9 @@ For each model (the reference model and the 3D rig): the whole scenario library 
 shipped scenario but the paper's and drive-torsion, a line-fed torsion demonstration with no
 traction control to compare) x the shipped controllers, per axle; drop-axle2 also per bogie
 and per vehicle (least-slip); the paper's three controlled cases over their first 30 s x the
-shipped controllers; and the paper's cases over their full 200 s under ``fuzzy`` and
-``paper-fuzzy`` (per axle and per vehicle, least-slip). Each scenario's own creep law. All
+shipped controllers; and, on the reference model, the paper's cases over their full 200 s
+under ``fuzzy`` and ``paper-fuzzy`` (per axle and per vehicle, least-slip). Each scenario's
+own creep law. All
 runs go through one pool of processes (slipmj.compare.run_many); the tables and figures are
 copied into docs/. The closing paragraphs of docs/controllers-comparison.md are
 docs/controllers-comparison-notes.md (hand-written: what the tables show).
@@ -57,12 +58,11 @@ def plan(models: list[str]) -> list[tuple[str, tuple]]:
             for c in SHIPPED:
                 for m in GROUPS:
                     out.append((f"{model}/groups", (sc, c, *m, model, None, None)))
-        # per vehicle on the reference model only: the rig's 200 s fuzzy runs are the
-        # longest of the lot (~2 min each on one core)
-        mechs = (AXLE, GROUPS[1]) if model == "reference" else (AXLE,)
+        if model != "reference":
+            continue  # the rig's 200 s fuzzy runs would be the longest of the lot (~2 min each)
         for sc in PAPER:
             for c in FULL:
-                for m in mechs:
+                for m in (AXLE, GROUPS[1]):
                     out.append((f"{model}/paper-full", (sc, c, *m, model, None, None)))
     return out
 
