@@ -49,7 +49,8 @@ from slipmj.errors import InputError
 class PeakSeekingController(_SlipLoop):
     """``peak-seeking`` (see the module docstring). Gains: period [s], settle_time [s],
     min_elasticity [1], min_step, max_step [1] (relative torque steps), min_torque_step
-    [N m]; and the observer's and protection's keys. Telemetry ``slip_target`` is the
+    [N m], min_slip_target [1] (a creepage floor; alias ``slip_target``); and the observer's
+    and protection's keys. Telemetry ``slip_target`` is the
     creepage the search sits at (the last window's mean)."""
 
     def __init__(self, **gains) -> None:
@@ -61,6 +62,11 @@ class PeakSeekingController(_SlipLoop):
         self.min_step = gain(g, "min_step", 0.01, low=1e-6)
         self.max_step = gain(g, "max_step", 0.2, low=1e-6)
         self.min_torque_step = gain(g, "min_torque_step", 0.02)
+        # a creepage floor: below it the search climbs whatever it observes (where the
+        # encoders cannot resolve the creepage, e.g. braking at low speed; slipmj.control.
+        # braking sets it); ``slip_target`` is the same key's name in other controllers
+        floor = gain(g, "min_slip_target", 0.0)
+        self.min_slip_target = max(floor, gain(g, "slip_target", 0.0))
         no_extra_gains(g, "peak-seeking")
         if self.settle_time >= self.period:
             raise InputError("[control]", "settle_time", self.settle_time, "< period")
@@ -126,7 +132,7 @@ class PeakSeekingController(_SlipLoop):
             # moved (the encoder's noise) does not divide noise by noise
             eta = d_f * d_x / (d_x * d_x + self._reg)
             self.elasticity[i] = eta
-            up = eta > self.min_elasticity
+            up = eta > self.min_elasticity or xi < self.min_slip_target
             # the step shrinks as the slope flattens (a variable-step P&O, Femia et al.
             # sec. V): full steps on the linear branch, the smallest near eta_min
             frac = (eta - self.min_elasticity) / (1.0 - self.min_elasticity) if up else 0.0
