@@ -8,9 +8,8 @@ traction control to compare) x the shipped controllers, per axle; drop-axle2 als
 and per vehicle (least-slip); the paper's three controlled cases over their first 30 s x the
 shipped controllers; and, on the reference model, the paper's cases over their full 200 s
 under ``fuzzy`` and ``paper-fuzzy`` (per axle and per vehicle, least-slip). Each scenario's
-own creep law. All
-runs go through one pool of processes (slipmj.compare.run_many); the tables and figures are
-copied into docs/. The closing paragraphs of docs/controllers-comparison.md are
+own creep law. All runs go through one pool of processes (slipmj.compare.run_many); the
+tables and figures are copied into docs/. The closing paragraphs of docs/controllers-comparison.md are
 docs/controllers-comparison-notes.md (hand-written: what the tables show).
 """
 
