@@ -9,8 +9,9 @@ and per vehicle (least-slip); the paper's three controlled cases over their firs
 shipped controllers; and, on the reference model, the paper's cases over their full 200 s
 under ``fuzzy`` and ``paper-fuzzy`` (per axle and per vehicle, least-slip). Each scenario's
 own creep law. All runs go through one pool of processes (slipmj.compare.run_many); the
-tables and figures are copied into docs/. The closing paragraphs of docs/controllers-comparison.md are
-docs/controllers-comparison-notes.md (hand-written: what the tables show).
+tables and figures are copied into docs/. The closing paragraphs of
+docs/controllers-comparison.md are docs/controllers-comparison-notes.md (hand-written: what
+the tables show).
 """
 
 from __future__ import annotations
@@ -24,7 +25,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from slipmj.compare import SHIPPED, run_many, write_figures, write_table  # noqa: E402
+from slipmj.compare import SHIPPED, is_braking, run_many, write_figures, write_table  # noqa: E402
 from slipmj.scenarios import list_scenarios  # noqa: E402
 
 PAPER = ("paper-case1", "paper-case2", "paper-case3")
@@ -49,6 +50,8 @@ def plan(models: list[str]) -> list[tuple[str, tuple]]:
     for model in models:
         for sc in library():
             for c in SHIPPED:
+                if c == "paper-fuzzy" and is_braking(sc):
+                    continue  # traction-only: a braking run refuses it
                 out.append((f"{model}/axle", (sc, c, *AXLE, model, None, None)))
         for sc in PAPER:
             for c in SHIPPED:

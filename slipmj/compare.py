@@ -227,6 +227,7 @@ def compare(
         for sc in scenarios
         for c in controllers
         for m, sel in mechanisms
+        if not (c == "paper-fuzzy" and is_braking(sc))  # paper-fuzzy is traction-only
     ]
     results = run_many(todo, jobs=jobs, progress=progress)
     rows = [row for row, _ in results]
@@ -239,6 +240,13 @@ def compare(
     write_table(rows, out)
     write_figures(figs, out, model)
     return rows
+
+
+def is_braking(scenario) -> bool:
+    """Whether a scenario has a braking torque demand (``[experiment.demand]``)."""
+    from slipmj.scenarios import load_scenario
+
+    return getattr(load_scenario(scenario), "demand", None) is not None
 
 
 def _failed_row(job: tuple, exc: Exception) -> dict:
