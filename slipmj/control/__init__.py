@@ -3,7 +3,8 @@
 - :mod:`slipmj.control.signals`: what a controller may see (encoders, rig data, actuator).
 - :mod:`slipmj.control.sampler`: sensors + controller + actuator as the run's sampled
   callable (:func:`~slipmj.control.sampler.make_sampler`), controllers by name.
-- :mod:`slipmj.control.traction`: the user-controller protocol, ``pi``, ``peak-seeking``.
+- :mod:`slipmj.control.traction`: the user-controller protocol, ``pi``.
+- :mod:`slipmj.control.seeking`: ``peak-seeking`` (perturb-and-observe on the torque).
 - :mod:`slipmj.control.adaptive`: ``fuzzy``, the default (no oracle).
 - :mod:`slipmj.control.observer`: creep-force observer, slope, per-axle protection.
 - :mod:`slipmj.control.rules`: the rule base as data (variables, triangular sets, rule table).
