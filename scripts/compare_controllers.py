@@ -1,6 +1,6 @@
 """Regenerate docs/controllers-comparison.md and docs/figures/controllers/ (issue 11).
 
-    python scripts/compare_controllers.py [--jobs 2] [--models reference,rig]
+    python scripts/compare_controllers.py [--jobs 2] [--models reference,rig] [--resume]
 
 For each model (the reference model and the 3D rig): the whole scenario library (every
 shipped scenario but the paper's and drive-torsion, a line-fed torsion demonstration with no
@@ -82,22 +82,30 @@ def main() -> int:
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--models", default="reference,rig")
     ap.add_argument("--work", default=str(ROOT / "runs" / "compare-docs"))
+    ap.add_argument(
+        "--resume", action="store_true", help="reuse the runs kept in --work (same code only)"
+    )
     args = ap.parse_args()
     models = [m.strip() for m in args.models.split(",") if m.strip()]
     work = Path(args.work)
     t0 = time.perf_counter()
     todo = plan(models)
-    # the longest runs first (the rig's, then every controller but the compiled
-    # paper-fuzzy), so that the pool's tail is short
+    # model by model in the order given; in each the longest runs first (every controller
+    # but the compiled paper-fuzzy, the full-length runs), so that the pool's tail is short
     order = sorted(
         range(len(todo)),
         key=lambda k: (
-            todo[k][1][4] != "rig",
+            models.index(todo[k][1][4]),
             todo[k][1][1] == "paper-fuzzy",
             -(todo[k][1][6] or 1e9),
         ),
     )
-    results = run_many([todo[k][1] for k in order], jobs=args.jobs)
+    # finished runs are kept in the work folder; --resume reuses them (same code only: the
+    # cache knows the job, not the code), otherwise they are run afresh
+    cache = work / "runs"
+    if not args.resume and cache.is_dir():
+        shutil.rmtree(cache)
+    results = run_many([todo[k][1] for k in order], jobs=args.jobs, cache=cache)
     by_section: dict[str, list] = {}
     for k, res in zip(order, results, strict=True):
         by_section.setdefault(todo[k][0], []).append(res)

@@ -264,23 +264,52 @@ def _failed_row(job: tuple, exc: Exception) -> dict:
     return row
 
 
-def run_many(todo: list[tuple], *, jobs: int | None = None, progress: bool = True) -> list:
+def run_many(
+    todo: list[tuple],
+    *,
+    jobs: int | None = None,
+    progress: bool = True,
+    cache: Path | None = None,
+) -> list:
     """Every job of ``todo`` (the tuples :func:`run_one` takes) in one process pool, with a
-    progress bar; returns the (row, figure data) pairs in the order of ``todo``."""
+    progress bar; returns the (row, figure data) pairs in the order of ``todo``. With
+    ``cache`` (a folder), each finished run is kept there (pickled, named by its job) and a
+    later call with the same folder takes it from there instead of running it again."""
+    import hashlib
+    import pickle
+
     results: list = [None] * len(todo)
+
+    def cached(job) -> Path | None:
+        if cache is None:
+            return None
+        return cache / (hashlib.sha256(repr(job).encode()).hexdigest()[:20] + ".pkl")
+
+    left = []
+    for k, job in enumerate(todo):
+        path = cached(job)
+        if path is not None and path.is_file():
+            results[k] = pickle.loads(path.read_bytes())
+        else:
+            left.append(k)
+    if cache is not None:
+        cache.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
     with ProcessPoolExecutor(max_workers=jobs or os.cpu_count() or 1) as pool:
-        futures = {pool.submit(run_one, job): k for k, job in enumerate(todo)}
+        futures = {pool.submit(run_one, todo[k]): k for k in left}
         for n, fut in enumerate(as_completed(futures), 1):
             job = todo[futures[fut]]
             try:
                 results[futures[fut]] = fut.result()
+                path = cached(job)
+                if path is not None:
+                    path.write_bytes(pickle.dumps(results[futures[fut]]))
             except Exception as exc:  # one failed run is a row of the table, not the end
                 results[futures[fut]] = (_failed_row(job, exc), None)
             if progress:
-                k = int(30 * n / len(todo))
+                k = int(30 * n / len(left))
                 sys.stderr.write(
-                    f"\r[{'#' * k}{'.' * (30 - k)}] {n}/{len(todo)} runs, "
+                    f"\r[{'#' * k}{'.' * (30 - k)}] {n}/{len(left)} runs, "
                     f"{time.perf_counter() - t0:5.0f} s"
                 )
                 sys.stderr.flush()
