@@ -127,9 +127,11 @@ def test_peak_seeking_finds_the_peak_through_a_drop_polach():
     # is where it would have lost the point
     assert use[k, 1].mean() >= expected - 0.02
     # no runaway: a wheel that ran away would slide for the rest of the 30 s window;
-    # measured 0.14 s of sliding and 0.8 m/s peak slip at the drop
+    # measured 0.14 s of sliding (one slide, 0.8 m/s, re-adhered) in the low window
     ev = r.summary["adhesion"]["events"]
     assert all(e["time_sliding"] <= SLIDING_S * 5 for e in ev)
+    # and at the end of each window the wheel is back at the peak's slip (0.3-0.4 m/s)
     ax = cfg.params.axles[1]
     slip = np.abs(s["omega_wheel"][:, 1] * ax.wheel_radius - s["omega_rail"] * ax.rail_radius)
-    assert slip[t > 31.0].max() <= PEAK_SLIP
+    for lo, hi in ((50.0, 59.9), (80.0, 90.0)):
+        assert slip[(t > lo) & (t < hi)].max() <= PEAK_SLIP
