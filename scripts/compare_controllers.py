@@ -1,6 +1,7 @@
 """Regenerate docs/controllers-comparison.md and docs/figures/controllers/ (issue 11).
 
-    python scripts/compare_controllers.py [--jobs 2] [--models reference,rig] [--resume]
+    python scripts/compare_controllers.py [--jobs 2] [--models reference,rig] [--only SECTIONS]
+        [--resume]
 
 For each model (the reference model and the 3D rig): the whole scenario library (every
 shipped scenario but the paper's and drive-torsion, a line-fed torsion demonstration with no
@@ -83,6 +84,11 @@ def main() -> int:
     ap.add_argument("--models", default="reference,rig")
     ap.add_argument("--work", default=str(ROOT / "runs" / "compare-docs"))
     ap.add_argument(
+        "--only",
+        default="",
+        help="comma-separated sections (MODEL or MODEL/axle|paper|groups|paper-full); default: all",
+    )
+    ap.add_argument(
         "--resume", action="store_true", help="reuse the runs kept in --work (same code only)"
     )
     args = ap.parse_args()
@@ -90,6 +96,9 @@ def main() -> int:
     work = Path(args.work)
     t0 = time.perf_counter()
     todo = plan(models)
+    if args.only:
+        only = {x.strip() for x in args.only.split(",") if x.strip()}
+        todo = [(sec, job) for sec, job in todo if sec in only or sec.split("/")[0] in only]
     # model by model in the order given; in each the longest runs first (every controller
     # but the compiled paper-fuzzy, the full-length runs), so that the pool's tail is short
     order = sorted(
