@@ -125,9 +125,10 @@ def main() -> int:
     text = [
         "# Controllers compared (reference model and 3D rig)",
         "",
-        f"Produced by `python scripts/compare_controllers.py --jobs {args.jobs}` "
-        f"({len(todo)} runs, {wall:.0f} s wall, {args.jobs} processes, models "
-        f"{', '.join(models)}). Metrics from each run's own series (slipmj/run/metrics.py "
+        f"Produced by `python scripts/compare_controllers.py {' '.join(sys.argv[1:])}`".rstrip()
+        + f" ({len(todo)} runs; {wall:.0f} s wall in {args.jobs} processes"
+        + (", runs kept from an earlier call not counted" if args.resume else "")
+        + "). Metrics from each run's own series (slipmj/run/metrics.py "
         "`adhesion_metrics`): 'use' is the creep force over the law's peak at that moment's "
         "friction, load and speed; event columns are the worst over the scenario's friction "
         "events (use: the worst changed axle's mean over the window; '+2 s': all axles from "
