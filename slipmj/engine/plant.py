@@ -45,7 +45,8 @@ from slipmj.engine.structure import contact_jacobian, quiet_mujoco_log, spin_str
 from slipmj.engine.visual_side import VisualSide
 from slipmj.errors import InputError, SimulationDiverged
 from slipmj.mjcf.inertia import RigInertias, rig_inertias
-from slipmj.mjcf.model import RigModel, compile_rig
+from slipmj.mjcf.cache import cached_rig
+from slipmj.mjcf.model import RigModel
 from slipmj.motor import MOTOR_MODES, MotorEnvelope, motor_envelope
 from slipmj.params import N_AXLES, RigParameters
 from slipmj.plant import Sampler, SampleState
@@ -377,5 +378,6 @@ def make_rig_plant(
         raise InputError("--dt", "dt", dt, "a step in (0, 0.02] s")
     law = SheLaw() if creep_law is None else resolve_creep_law(creep_law)
     quiet_mujoco_log()
-    rig = compile_rig(params, timestep=dt, motor_ctrllimited=(motor == "rated"), physics_only=True)
+    # the physics-only model, from the compiled-model cache (slipmj.mjcf.cache) when it holds it
+    rig = cached_rig(params, timestep=dt, motor_ctrllimited=(motor == "rated"))
     return RigPlant(rig, params, law, motor_envelope(params, motor), tolerance=tolerance)

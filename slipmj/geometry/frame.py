@@ -3,12 +3,14 @@
 from __future__ import annotations
 
 import numpy as np
-import trimesh
 
 from slipmj.geometry import constants as C
 from slipmj.geometry.primitives import box, concatenate, frame_matrix, transformed, tube
 from slipmj.geometry.rig import IDENTITY_QUAT, BodyPose, RigGeometry
+from slipmj.lazy import lazy_module
 from slipmj.mjcf import names as nm
+
+trimesh = lazy_module("trimesh")  # loaded on first use: a cached model never needs it
 
 
 def add_base_frame(geo: RigGeometry, table_corners: list[np.ndarray]) -> None:

@@ -5,9 +5,11 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-import trimesh
 
 from slipmj.geometry.primitives import frame_matrix, matrix_from_quat, transformed
+from slipmj.lazy import lazy_module
+
+trimesh = lazy_module("trimesh")  # loaded on first use: a cached model never needs it
 
 
 def as_tuple(v) -> tuple[float, ...]:

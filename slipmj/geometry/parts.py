@@ -10,8 +10,6 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-import trimesh
-
 from slipmj.geometry import constants as C
 from slipmj.geometry.primitives import (
     Z_TO_X,
@@ -27,6 +25,9 @@ from slipmj.geometry.primitives import (
     transformed,
     tube,
 )
+from slipmj.lazy import lazy_module
+
+trimesh = lazy_module("trimesh")  # loaded on first use: a cached model never needs it
 
 _TO_Y = frame_matrix(Z_TO_Y)
 _TO_X = frame_matrix(Z_TO_X)

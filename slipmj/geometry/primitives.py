@@ -17,7 +17,10 @@ from collections.abc import Sequence
 
 import mujoco
 import numpy as np
-import trimesh
+
+from slipmj.lazy import lazy_module
+
+trimesh = lazy_module("trimesh")  # loaded on first use: a cached model never needs it
 
 VERTEX_DECIMALS = 6
 """Vertices are rounded to 1e-6 m (1 um): far below any visible or mass-relevant size."""

@@ -4,11 +4,12 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-import trimesh
-
 from slipmj.geometry.mass import MassProperties
 from slipmj.geometry.parts import BearingGeometry
+from slipmj.lazy import lazy_module
 from slipmj.params import RigParameters
+
+trimesh = lazy_module("trimesh")  # loaded on first use: a cached model never needs it
 
 IDENTITY_QUAT = (1.0, 0.0, 0.0, 0.0)
 

@@ -3,9 +3,11 @@
 from __future__ import annotations
 
 import numpy as np
-import trimesh
 
 from slipmj.geometry.primitives import VERTEX_DECIMALS
+from slipmj.lazy import lazy_module
+
+trimesh = lazy_module("trimesh")  # loaded on first use: a cached model never needs it
 
 
 def obj_text(mesh: trimesh.Trimesh) -> str:

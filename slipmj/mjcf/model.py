@@ -18,6 +18,7 @@ geoms by name (slipmj.mjcf.names).
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import mujoco
@@ -40,7 +41,7 @@ class RigModel:
     """
 
     model: mujoco.MjModel
-    spec: mujoco.MjSpec
+    spec: mujoco.MjSpec | None
     geometry: RigGeometry
     physics_only: bool
     rail_dof: int
@@ -55,6 +56,11 @@ class RigModel:
     preload: tuple[float, ...]
     home_key: int
     _full: list = field(default_factory=list, repr=False, compare=False)
+    full_loader: Callable[[], mujoco.MjModel] | None = field(
+        default=None, repr=False, compare=False
+    )
+    """Where ``full_model()`` gets the full model when there is no ``spec`` (a rig loaded
+    from slipmj.mjcf.cache: spec None, geometry a CachedLayout)."""
 
     def full_model(self) -> mujoco.MjModel:
         """The rig with its visual meshes (for recordings and viewers): ``model`` itself unless
@@ -63,7 +69,12 @@ class RigModel:
         if not self.physics_only:
             return self.model
         if not self._full:
-            self._full.append(self.spec.compile())
+            if self.spec is None:
+                if self.full_loader is None:
+                    raise RuntimeError("a physics-only RigModel without a spec or full_loader")
+                self._full.append(self.full_loader())
+            else:
+                self._full.append(self.spec.compile())
         return self._full[0]
 
 

@@ -1,0 +1,301 @@
+"""A compiled-model cache: a run loads its rig instead of building meshes (issue 14, start-up).
+
+Building the rig (trimesh meshes, their mass properties, the MjSpec, two compiles and the
+preload equilibrium) takes ~0.7 s plus ~1 s of trimesh/scipy imports, on every run. The result
+depends only on the parameter set's values, the compile options and the code that generates
+it, so :func:`cached_rig` keeps it on disk:
+
+* **key**: sha256 of the parameter set's values (every compared field of
+  :class:`~slipmj.params.RigParameters`, recursively, floats by ``repr``: exact), the compile
+  options (timestep, motor_ctrllimited), the versions of mujoco, numpy and trimesh, and the
+  source of every module the model is generated from (:data:`GENERATOR_MODULES`). Any change
+  to one of them is a different entry; nothing is ever updated in place.
+* **entry**: one zip file ``rig-<key>.zip`` in :func:`cache_dir`: ``physics.mjb`` (the
+  physics-only model, home keyframe at the preloaded equilibrium, as ``compile_rig`` leaves
+  it), ``full.mjb`` (the model with the visual meshes, for recordings and the viewer) and
+  ``meta.json`` (the key, the sha256 of both models, and the few geometry numbers the engine
+  reads: the shaft axis height and each axle's radii, disc position and contact frame).
+* **written atomically** (a temporary file in the same folder, then ``os.replace``); two runs
+  racing write the same bytes.
+* **never trusted blindly**: an entry whose zip, meta, key or model hashes do not check out is
+  rebuilt and rewritten (MuJoCo is never handed unchecked bytes). A folder that cannot be
+  written leaves the run uncached, not failed.
+
+The cache folder: ``$SLIPMJ_CACHE_DIR`` if set, else ``$XDG_CACHE_HOME/slipmj``, else
+``~/.cache/slipmj``. ``SLIPMJ_CACHE_DIR=off`` disables the cache (every run builds).
+Entries are ~7 MB; deleting the folder is always safe.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import io
+import json
+import os
+import sys
+import tempfile
+import zipfile
+from dataclasses import dataclass
+from pathlib import Path
+
+import mujoco
+import numpy as np
+
+from slipmj.mjcf.model import RigModel, _ids, compile_rig
+from slipmj.params import RigParameters
+
+CACHE_ENV = "SLIPMJ_CACHE_DIR"
+"""Environment variable naming the cache folder (``off``: no cache)."""
+
+FORMAT_VERSION = 1
+"""Bumped when the entry's layout changes."""
+
+GENERATOR_MODULES = (
+    "slipmj/geometry/*.py",
+    "slipmj/params/*.py",
+    "slipmj/mjcf/spec.py",
+    "slipmj/mjcf/model.py",
+    "slipmj/mjcf/names.py",
+    "slipmj/mjcf/meshio.py",
+    "slipmj/mjcf/cache.py",
+)
+"""The sources (globs relative to the repository root) the compiled model comes from."""
+
+_ROOT = Path(__file__).resolve().parents[2]
+
+
+@dataclass(frozen=True)
+class AxleFrame:
+    """What the engine reads of an axle's layout (slipmj.geometry.AxleLayout's fields of the
+    same names): index (1-based), wheel_radius, rail_radius [m], disc_y [m], normal and
+    tangent (unit vectors, world)."""
+
+    index: int
+    wheel_radius: float
+    rail_radius: float
+    disc_y: float
+    normal: tuple[float, float, float]
+    tangent: tuple[float, float, float]
+
+
+@dataclass(frozen=True)
+class CachedLayout:
+    """``RigModel.geometry`` of a rig loaded from the cache: the numbers of the
+    :class:`~slipmj.geometry.RigGeometry` the engine uses (slipmj.engine.structure), no
+    meshes. axis_height [m]."""
+
+    axis_height: float
+    axles: tuple[AxleFrame, ...]
+
+
+def cache_dir() -> Path | None:
+    """The cache folder (module docstring), or None when ``SLIPMJ_CACHE_DIR=off``."""
+    env = os.environ.get(CACHE_ENV)
+    if env:
+        return None if env.strip().lower() == "off" else Path(env).expanduser()
+    xdg = os.environ.get("XDG_CACHE_HOME")
+    base = Path(xdg).expanduser() if xdg else Path.home() / ".cache"
+    return base / "slipmj"
+
+
+def _canonical(obj):
+    """A JSON-able form of a parameter value: dataclasses by their compared fields (not the
+    provenance, the raw file data or the file's path: values only), floats exact (repr)."""
+    if dataclasses.is_dataclass(obj) and not isinstance(obj, type):
+        return {
+            f.name: _canonical(getattr(obj, f.name))
+            for f in dataclasses.fields(obj)
+            if f.compare and f.name != "source_file"
+        }
+    if isinstance(obj, dict):
+        return {str(k): _canonical(v) for k, v in sorted(obj.items())}
+    if isinstance(obj, list | tuple):
+        return [_canonical(x) for x in obj]
+    if isinstance(obj, float):
+        return repr(obj)
+    if obj is None or isinstance(obj, bool | int | str):
+        return obj
+    return repr(obj)
+
+
+def _trimesh_version() -> str:
+    """trimesh's version from its dist-info folder name (importing trimesh costs ~1 s, and
+    importlib.metadata ~50 ms)."""
+    from importlib.machinery import PathFinder
+
+    spec = PathFinder.find_spec("trimesh")  # not sys.modules': that is the lazy module
+    if spec is None or spec.origin is None:
+        return "absent"
+    site = Path(spec.origin).parent.parent
+    found = sorted(p.name for p in site.glob("trimesh-*.dist-info"))
+    return found[-1] if found else "unknown"
+
+
+def _code_digest() -> str:
+    h = hashlib.sha256()
+    for pattern in GENERATOR_MODULES:
+        for path in sorted(_ROOT.glob(pattern)):
+            h.update(path.relative_to(_ROOT).as_posix().encode())
+            h.update(path.read_bytes())
+    return h.hexdigest()
+
+
+def model_key(params: RigParameters, *, timestep: float, motor_ctrllimited: bool) -> str:
+    """The cache key of a rig (module docstring): 64 hex digits."""
+    text = json.dumps(
+        {
+            "format": FORMAT_VERSION,
+            "params": _canonical(params),
+            "timestep": repr(float(timestep)),
+            "motor_ctrllimited": bool(motor_ctrllimited),
+            "mujoco": mujoco.__version__,
+            "numpy": np.__version__,
+            "trimesh": _trimesh_version(),
+            "python": f"{sys.version_info[0]}.{sys.version_info[1]}",
+            "code": _code_digest(),
+        },
+        sort_keys=True,
+    )
+    return hashlib.sha256(text.encode("utf-8")).hexdigest()
+
+
+def entry_path(key: str, folder: Path) -> Path:
+    """Where the entry of ``key`` lives in ``folder``."""
+    return folder / f"rig-{key[:32]}.zip"
+
+
+def cached_rig(
+    params: RigParameters, *, timestep: float = 1e-3, motor_ctrllimited: bool = True
+) -> RigModel:
+    """The physics-only rig of :func:`slipmj.mjcf.model.compile_rig` (``physics_only=True``)
+    from the cache, built and stored on a miss (module docstring). Its ``full_model()`` is
+    the cached full model; ``spec`` is None and ``geometry`` a :class:`CachedLayout` for a
+    loaded rig (a freshly built one has both, as compile_rig gives them)."""
+    folder = cache_dir()
+    if folder is None:
+        return compile_rig(
+            params, timestep=timestep, motor_ctrllimited=motor_ctrllimited, physics_only=True
+        )
+    key = model_key(params, timestep=timestep, motor_ctrllimited=motor_ctrllimited)
+    path = entry_path(key, folder)
+
+    def rebuild() -> RigModel:
+        return compile_rig(
+            params, timestep=timestep, motor_ctrllimited=motor_ctrllimited, physics_only=True
+        )
+
+    rig = _load(path, key, params, rebuild)
+    if rig is not None:
+        return rig
+    rig = rebuild()
+    _store(path, key, rig)
+    return rig
+
+
+# -- reading and writing entries ----------------------------------------------------------------
+def _model_bytes(model: mujoco.MjModel) -> bytes:
+    buf = np.zeros(mujoco.mj_sizeModel(model), dtype=np.uint8)
+    mujoco.mj_saveModel(model, None, buf)
+    return buf.tobytes()
+
+
+def _layout(rig: RigModel) -> dict:
+    geo = rig.geometry
+    return {
+        "axis_height": geo.axis_height,
+        "axles": [
+            {
+                "index": a.index,
+                "wheel_radius": a.wheel_radius,
+                "rail_radius": a.rail_radius,
+                "disc_y": a.disc_y,
+                "normal": list(a.normal),
+                "tangent": list(a.tangent),
+            }
+            for a in geo.axles
+        ],
+    }
+
+
+def _store(path: Path, key: str, rig: RigModel) -> None:
+    """Write the entry of ``rig`` atomically; a folder that cannot be written is skipped."""
+    physics = _model_bytes(rig.model)
+    full = _model_bytes(rig.full_model())
+    meta = {
+        "format": FORMAT_VERSION,
+        "key": key,
+        "sha256": {
+            "physics.mjb": hashlib.sha256(physics).hexdigest(),
+            "full.mjb": hashlib.sha256(full).hexdigest(),
+        },
+        "layout": _layout(rig),
+    }
+    blob = io.BytesIO()
+    with zipfile.ZipFile(blob, "w", zipfile.ZIP_STORED) as z:
+        z.writestr("meta.json", json.dumps(meta, indent=1))
+        z.writestr("physics.mjb", physics)
+        z.writestr("full.mjb", full)
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".partial", dir=path.parent)
+        try:
+            with os.fdopen(fd, "wb") as f:
+                f.write(blob.getvalue())
+            os.replace(tmp, path)
+        except BaseException:
+            Path(tmp).unlink(missing_ok=True)
+            raise
+    except OSError:
+        return  # read-only or full cache folder: this run stays uncached
+
+
+def _checked(z: zipfile.ZipFile, meta: dict, name: str) -> bytes | None:
+    data = z.read(name)
+    return data if hashlib.sha256(data).hexdigest() == meta["sha256"][name] else None
+
+
+def _load(path: Path, key: str, params: RigParameters, rebuild) -> RigModel | None:
+    """The rig stored at ``path``, or None if it is absent or does not check out;
+    ``rebuild()`` compiles it afresh (the full model's fallback)."""
+    try:
+        with zipfile.ZipFile(path) as z:
+            meta = json.loads(z.read("meta.json"))
+            if meta.get("format") != FORMAT_VERSION or meta.get("key") != key:
+                return None
+            physics = _checked(z, meta, "physics.mjb")
+            if physics is None:
+                return None
+            model = mujoco.MjModel.from_binary_path("physics.mjb", {"physics.mjb": physics})
+            lay = meta["layout"]
+            layout = CachedLayout(
+                axis_height=float(lay["axis_height"]),
+                axles=tuple(
+                    AxleFrame(
+                        index=int(a["index"]),
+                        wheel_radius=float(a["wheel_radius"]),
+                        rail_radius=float(a["rail_radius"]),
+                        disc_y=float(a["disc_y"]),
+                        normal=tuple(float(x) for x in a["normal"]),  # type: ignore[arg-type]
+                        tangent=tuple(float(x) for x in a["tangent"]),  # type: ignore[arg-type]
+                    )
+                    for a in lay["axles"]
+                ),
+            )
+    except (OSError, KeyError, TypeError, ValueError, zipfile.BadZipFile):
+        return None  # absent, truncated, not a zip, bad json or fields, MuJoCo refused it
+    rig = _ids(model, None, layout, params, True)  # type: ignore[arg-type]
+    return dataclasses.replace(rig, full_loader=lambda: _load_full(path, meta, rebuild))
+
+
+def _load_full(path: Path, meta: dict, rebuild) -> mujoco.MjModel:
+    """The entry's full model (recordings); rebuilt by ``rebuild()`` (a fresh compile_rig)
+    if the entry no longer checks out."""
+    try:
+        with zipfile.ZipFile(path) as z:
+            full = _checked(z, meta, "full.mjb")
+        if full is not None:
+            return mujoco.MjModel.from_binary_path("full.mjb", {"full.mjb": full})
+    except (OSError, KeyError, ValueError, zipfile.BadZipFile):
+        pass
+    return rebuild().full_model()
