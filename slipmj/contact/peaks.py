@@ -8,12 +8,14 @@ of it by scipy.optimize.brentq.
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Callable, Sequence
 
 import numpy as np
 
 from slipmj.contact.coefficients import contact_coefficients
 from slipmj.contact.laws import MIN_ROLLING_SPEED, ContactCoefficients, effective_friction
+from slipmj.diskcache import canonical, memo
 from slipmj.params import RigParameters
 
 PEAK_FRACTION = 0.999
@@ -96,11 +98,43 @@ def start_speed(params: RigParameters, axle: int, omega_rail: float) -> float:
     return max(abs(params.axles[axle].rail_radius * omega_rail), MIN_ROLLING_SPEED)
 
 
+PEAK_CODE = ("slipmj/contact/*.py", "slipmj/params/*.py")
+"""The modules a peak query's result comes from (its cache key, slipmj.diskcache)."""
+
+
+def _law_key(law: Callable):
+    """A shipped law (a slipmj dataclass: its class and field values) as a cache key part, or
+    None for any other callable (a user's law: its results are never cached)."""
+    kind = type(law)
+    if dataclasses.is_dataclass(law) and kind.__module__.startswith("slipmj."):
+        return [f"{kind.__module__}.{kind.__qualname__}", canonical(law)]
+    return None
+
+
+def _cached(kind: str, params: RigParameters, law: Callable, args: tuple, compute: Callable):
+    """``compute()`` through the user cache (slipmj.diskcache) for a shipped law: these
+    queries (scipy.optimize, ~1 s with its import) are most of a short run's start-up."""
+    law_key = _law_key(law)
+    if law_key is None:
+        return compute()
+    key = {"params": canonical(params), "law": law_key, "args": canonical(args)}
+    return memo(f"peaks-{kind}", key, compute, code=PEAK_CODE)
+
+
 def slip_targets(
     params: RigParameters, law: Callable, fraction: float, omega_rail: float
 ) -> list[float]:
     """Per axle, the creepage [1] where the force reaches ``fraction`` of its peak at the rail
     speed ``omega_rail`` [rad/s] (a slip controller's target, just under the adhesion peak)."""
+    args = (float(fraction), float(omega_rail))
+    return _cached(
+        "targets", params, law, args, lambda: _slip_targets(params, law, fraction, omega_rail)
+    )
+
+
+def _slip_targets(
+    params: RigParameters, law: Callable, fraction: float, omega_rail: float
+) -> list[float]:
     return [
         float(axle_creepages(params, law, i, fraction, [start_speed(params, i, omega_rail)])[0])
         for i in range(len(params.axles))
@@ -118,8 +152,14 @@ def peak_creepage_curve(
     """(rolling speeds [m/s], peak creepage [1]) on a 16-point log grid from the laws' speed
     floor up to ``v_max`` [m/s] for one axle (0-based) at ``friction``: a law like Polach's
     moves its peak with speed."""
-    v = np.geomspace(MIN_ROLLING_SPEED, max(v_max, 2 * MIN_ROLLING_SPEED), 16)
-    return v, axle_creepages(params, law, axle, PEAK_FRACTION, v, friction)
+
+    def compute():
+        v = np.geomspace(MIN_ROLLING_SPEED, max(v_max, 2 * MIN_ROLLING_SPEED), 16)
+        return v.tolist(), axle_creepages(params, law, axle, PEAK_FRACTION, v, friction).tolist()
+
+    args = (int(axle), float(friction), float(v_max))
+    v, xi = _cached("curve", params, law, args, compute)
+    return np.asarray(v, dtype=float), np.asarray(xi, dtype=float)
 
 
 def slip_target_schedule(
@@ -128,6 +168,20 @@ def slip_target_schedule(
     """Per axle (rail surface speeds [m/s], targets [1]) on a 24-point log grid up to 1.2 x
     the eq-56 rail speed (or ``omega_rail`` [rad/s] if higher), or None when the law's target
     does not move with speed (SHE: spread within 0.1 %)."""
+    args = (float(fraction), float(omega_rail))
+    table = _cached(
+        "schedule",
+        params,
+        law,
+        args,
+        lambda: _slip_target_schedule(params, law, fraction, omega_rail),
+    )
+    if table is None:
+        return None
+    return [(tuple(v), tuple(x)) for v, x in table]
+
+
+def _slip_target_schedule(params, law, fraction, omega_rail):
     mu = [effective_friction(law, a.friction) for a in params.axles]
     w5_max = sum(m * a.normal_load * a.rail_radius for m, a in zip(mu, params.axles, strict=True))
     w5_max = 1.2 * max(w5_max / max(params.shaft.damping, 1e-12), abs(omega_rail))

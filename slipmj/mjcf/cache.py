@@ -21,8 +21,9 @@ it, so :func:`cached_rig` keeps it on disk:
   rebuilt and rewritten (MuJoCo is never handed unchecked bytes). A folder that cannot be
   written leaves the run uncached, not failed.
 
-The cache folder: ``$SLIPMJ_CACHE_DIR`` if set, else ``$XDG_CACHE_HOME/slipmj``, else
-``~/.cache/slipmj``. ``SLIPMJ_CACHE_DIR=off`` disables the cache (every run builds).
+The cache folder is :func:`slipmj.diskcache.cache_dir`: ``$SLIPMJ_CACHE_DIR`` if set, else
+``$XDG_CACHE_HOME/slipmj``, else ``~/.cache/slipmj``; ``SLIPMJ_CACHE_DIR=off`` disables the
+cache (every run builds).
 Entries are ~7 MB; deleting the folder is always safe.
 """
 
@@ -32,9 +33,7 @@ import dataclasses
 import hashlib
 import io
 import json
-import os
 import sys
-import tempfile
 import zipfile
 from dataclasses import dataclass
 from pathlib import Path
@@ -42,11 +41,9 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
+from slipmj.diskcache import cache_dir, canonical, digest, source_digest, write_atomic
 from slipmj.mjcf.model import RigModel, _ids, compile_rig
 from slipmj.params import RigParameters
-
-CACHE_ENV = "SLIPMJ_CACHE_DIR"
-"""Environment variable naming the cache folder (``off``: no cache)."""
 
 FORMAT_VERSION = 1
 """Bumped when the entry's layout changes."""
@@ -61,8 +58,6 @@ GENERATOR_MODULES = (
     "slipmj/mjcf/cache.py",
 )
 """The sources (globs relative to the repository root) the compiled model comes from."""
-
-_ROOT = Path(__file__).resolve().parents[2]
 
 
 @dataclass(frozen=True)
@@ -89,36 +84,6 @@ class CachedLayout:
     axles: tuple[AxleFrame, ...]
 
 
-def cache_dir() -> Path | None:
-    """The cache folder (module docstring), or None when ``SLIPMJ_CACHE_DIR=off``."""
-    env = os.environ.get(CACHE_ENV)
-    if env:
-        return None if env.strip().lower() == "off" else Path(env).expanduser()
-    xdg = os.environ.get("XDG_CACHE_HOME")
-    base = Path(xdg).expanduser() if xdg else Path.home() / ".cache"
-    return base / "slipmj"
-
-
-def _canonical(obj):
-    """A JSON-able form of a parameter value: dataclasses by their compared fields (not the
-    provenance, the raw file data or the file's path: values only), floats exact (repr)."""
-    if dataclasses.is_dataclass(obj) and not isinstance(obj, type):
-        return {
-            f.name: _canonical(getattr(obj, f.name))
-            for f in dataclasses.fields(obj)
-            if f.compare and f.name != "source_file"
-        }
-    if isinstance(obj, dict):
-        return {str(k): _canonical(v) for k, v in sorted(obj.items())}
-    if isinstance(obj, list | tuple):
-        return [_canonical(x) for x in obj]
-    if isinstance(obj, float):
-        return repr(obj)
-    if obj is None or isinstance(obj, bool | int | str):
-        return obj
-    return repr(obj)
-
-
 def _trimesh_version() -> str:
     """trimesh's version from its dist-info folder name (importing trimesh costs ~1 s, and
     importlib.metadata ~50 ms)."""
@@ -132,32 +97,21 @@ def _trimesh_version() -> str:
     return found[-1] if found else "unknown"
 
 
-def _code_digest() -> str:
-    h = hashlib.sha256()
-    for pattern in GENERATOR_MODULES:
-        for path in sorted(_ROOT.glob(pattern)):
-            h.update(path.relative_to(_ROOT).as_posix().encode())
-            h.update(path.read_bytes())
-    return h.hexdigest()
-
-
 def model_key(params: RigParameters, *, timestep: float, motor_ctrllimited: bool) -> str:
     """The cache key of a rig (module docstring): 64 hex digits."""
-    text = json.dumps(
+    return digest(
         {
             "format": FORMAT_VERSION,
-            "params": _canonical(params),
+            "params": canonical(params),
             "timestep": repr(float(timestep)),
             "motor_ctrllimited": bool(motor_ctrllimited),
             "mujoco": mujoco.__version__,
             "numpy": np.__version__,
             "trimesh": _trimesh_version(),
             "python": f"{sys.version_info[0]}.{sys.version_info[1]}",
-            "code": _code_digest(),
-        },
-        sort_keys=True,
+            "code": source_digest(GENERATOR_MODULES),
+        }
     )
-    return hashlib.sha256(text.encode("utf-8")).hexdigest()
 
 
 def entry_path(key: str, folder: Path) -> Path:
@@ -236,18 +190,7 @@ def _store(path: Path, key: str, rig: RigModel) -> None:
         z.writestr("meta.json", json.dumps(meta, indent=1))
         z.writestr("physics.mjb", physics)
         z.writestr("full.mjb", full)
-    try:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".partial", dir=path.parent)
-        try:
-            with os.fdopen(fd, "wb") as f:
-                f.write(blob.getvalue())
-            os.replace(tmp, path)
-        except BaseException:
-            Path(tmp).unlink(missing_ok=True)
-            raise
-    except OSError:
-        return  # read-only or full cache folder: this run stays uncached
+    write_atomic(path, blob.getvalue())  # a read-only or full folder: this run stays uncached
 
 
 def _checked(z: zipfile.ZipFile, meta: dict, name: str) -> bytes | None:

@@ -21,17 +21,21 @@ camera's side (between the discs they would be hidden), so the default camera se
 
 from __future__ import annotations
 
+import hashlib
 import math
 
 import mujoco
 import numpy as np
-import trimesh
 
+from slipmj.diskcache import memo_arrays
+from slipmj.lazy import lazy_module
 from slipmj.mjcf import names
 from slipmj.plant import VisualBody, VisualRecord
 from slipmj.viz.plots import friction_series, lighter
 from slipmj.viz.rrutil import part, time_column
 from slipmj.viz.style import AXLE_RGBA
+
+trimesh = lazy_module("trimesh")  # ~1 s to import: only for normals not in the user cache
 
 ARROW_FRACTION = 0.5
 """The longest arrow is this fraction of the largest rail disc radius (0.15 m on the paper's
@@ -97,21 +101,24 @@ def log_rig_static(rec, config, visual: VisualRecord) -> None:
     import rerun as rr
 
     rec.log("rig", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
-    for body in visual.bodies:
-        for mesh in body.meshes:
-            vertices = np.asarray(mesh.vertices, dtype=np.float32)
-            faces = np.asarray(mesh.faces, dtype=np.uint32)
-            rec.log(
-                f"rig/{part(body.name)}/{part(mesh.name)}",
-                rr.Transform3D(translation=mesh.pos, quaternion=xyzw(mesh.quat)),
-                rr.Mesh3D(
-                    vertex_positions=vertices,
-                    triangle_indices=faces,
-                    vertex_normals=vertex_normals(vertices, faces),
-                    albedo_factor=_rgba8(mesh.rgba),
-                ),
-                static=True,
-            )
+    meshes = [
+        (body, mesh, np.asarray(mesh.vertices, dtype=np.float32), np.asarray(mesh.faces, np.uint32))
+        for body in visual.bodies
+        for mesh in body.meshes
+    ]
+    normals = mesh_normals([(v, f) for _b, _m, v, f in meshes])
+    for (body, mesh, vertices, faces), vertex_normal in zip(meshes, normals, strict=True):
+        rec.log(
+            f"rig/{part(body.name)}/{part(mesh.name)}",
+            rr.Transform3D(translation=mesh.pos, quaternion=xyzw(mesh.quat)),
+            rr.Mesh3D(
+                vertex_positions=vertices,
+                triangle_indices=faces,
+                vertex_normals=vertex_normal,
+                albedo_factor=_rgba8(mesh.rgba),
+            ),
+            static=True,
+        )
     for i, (body, strip) in spin_markers(config, visual).items():
         rec.log(
             f"rig/{part(body.name)}/spin_marker",
@@ -252,6 +259,19 @@ def log_contact_forces(rec, config, visual: VisualRecord, series) -> None:
 
 
 # -- helpers -------------------------------------------------------------------------------
+
+
+def mesh_normals(meshes: list[tuple[np.ndarray, np.ndarray]]) -> list[np.ndarray]:
+    """:func:`vertex_normals` of each (vertices, faces), through the user cache
+    (slipmj.diskcache, keyed by the meshes' bytes): trimesh's import is ~1 s of a recording's
+    start-up."""
+    h = hashlib.sha256()
+    for v, f in meshes:
+        h.update(f"{v.shape}{v.dtype}{f.shape}{f.dtype}".encode())
+        h.update(np.ascontiguousarray(v).tobytes())
+        h.update(np.ascontiguousarray(f).tobytes())
+    key = h.hexdigest()
+    return memo_arrays("normals", key, lambda: [vertex_normals(v, f) for v, f in meshes])
 
 
 def vertex_normals(vertices: np.ndarray, faces: np.ndarray) -> np.ndarray:
