@@ -44,8 +44,8 @@ from slipmj.engine.redo import backward_euler
 from slipmj.engine.structure import contact_jacobian, quiet_mujoco_log, spin_structure
 from slipmj.engine.visual_side import VisualSide
 from slipmj.errors import InputError, SimulationDiverged
-from slipmj.mjcf.inertia import RigInertias, rig_inertias
 from slipmj.mjcf.cache import cached_rig
+from slipmj.mjcf.inertia import RigInertias, rig_inertias
 from slipmj.mjcf.model import RigModel
 from slipmj.motor import MOTOR_MODES, MotorEnvelope, motor_envelope
 from slipmj.params import N_AXLES, RigParameters
