@@ -190,12 +190,16 @@ class RigPlant(VisualSide):
         commands are left in :attr:`command`.
 
         The loop is written out for the four contacts in plain floats (no numpy per step):
-        it is where the run's time goes.
+        it is where the run's time goes. MuJoCo's arrays are read and written through
+        memoryviews (the same doubles, half the cost of numpy's scalar indexing), and the
+        previous step's end-of-step law values stay in locals.
         """
         m, d, rig = self.model, self.data, self.rig
         law, env = self.law, self.envelope
         step1, step2 = mujoco.mj_step1, mujoco.mj_step2
-        qvel, qfrc, ctrl, sens = d.qvel, d.qfrc_applied, d.ctrl, d.sensordata
+        qvel, qfrc = memoryview(d.qvel), memoryview(d.qfrc_applied)
+        ctrl, sens = memoryview(d.ctrl), memoryview(d.sensordata)
+        new_state = tuple.__new__  # SampleState(...) without its Python-level __new__
         h = self.dt
         mu1, mu2, mu3, mu4 = self.friction
         e1, e2, e3, e4 = (self.tolerance * x for x in self.friction)
@@ -221,31 +225,33 @@ class RigPlant(VisualSide):
         every = max(1, int(sample_every))
         next_sample = n_steps if sampler is None else every - self.steps % every
         k0 = self.steps
-        cache = self._cache
+        # the previous step's predicted end state and the law there (x, p5; E, H)
+        cached = self._cache is not None
+        if cached:
+            x1, x2, x3, x4, p5, (E1, H1, E2, H2, E3, H3, E4, H4) = self._cache
+        else:
+            x1 = x2 = x3 = x4 = p5 = E1 = H1 = E2 = H2 = E3 = H3 = E4 = H4 = 0.0
         e_motor = e_creep = e_bear = 0.0
-        G1 = G2 = G3 = G4 = E1 = E2 = E3 = E4 = P1 = P2 = P3 = P4 = 0.0
+        G1 = G2 = G3 = G4 = P1 = P2 = P3 = P4 = 0.0
         for n in range(n_steps):
             step1(m, d)
-            v = qvel.tolist()
-            o1, o2, o3, o4, o5 = v[k1], v[k2], v[k3], v[k4], v[kr]
+            o1, o2, o3, o4, o5 = qvel[k1], qvel[k2], qvel[k3], qvel[k4], qvel[kr]
             if n == next_sample:  # a controller sample: true speeds, last delivered torques
                 next_sample += every
                 u1, u2, u3, u4 = sampler(  # type: ignore[misc]
-                    (k0 + n) * h, SampleState((o1, o2, o3, o4), o5, (t1, t2, t3, t4))
+                    (k0 + n) * h, new_state(SampleState, ((o1, o2, o3, o4), o5, (t1, t2, t3, t4)))
                 )
                 if not limited:
                     t1, t2, t3, t4 = u1, u2, u3, u4
                     ctrl[a1], ctrl[a2], ctrl[a3], ctrl[a4] = t1, t2, t3, t4
-            sv = sens.tolist()
-            n1, n2, n3, n4 = sv[s1], sv[s2], sv[s3], sv[s4]
+            n1, n2, n3, n4 = sens[s1], sens[s2], sens[s3], sens[s4]
             V1, V2, V3, V4 = q1 * o5, q2 * o5, q3 * o5, q4 * o5
             w1, w2, w3, w4 = r1 * o1 - V1, r2 * o2 - V2, r3 * o3 - V3, r4 * o4 - V4
-            if cache is not None and (
-                abs(w1 - cache[0]) + abs(w2 - cache[1]) + abs(w3 - cache[2]) + abs(w4 - cache[3])
-                <= 4e-12
-                and abs(o5 - cache[4]) <= 1e-12 * (1.0 + abs(o5))
+            if cached and (
+                abs(w1 - x1) + abs(w2 - x2) + abs(w3 - x3) + abs(w4 - x4) <= 4e-12
+                and abs(o5 - p5) <= 1e-12 * (1.0 + abs(o5))
             ):
-                F1, D1, F2, D2, F3, D3, F4, D4 = cache[5]
+                F1, D1, F2, D2, F3, D3, F4, D4 = E1, H1, E2, H2, E3, H3, E4, H4
             else:
                 F1, D1 = law(w1, V1, n1, mu1, c1)
                 F2, D2 = law(w2, V2, n2, mu2, c2)
@@ -320,7 +326,7 @@ class RigPlant(VisualSide):
                 + b3 * p3 * (o3 + p3)
                 + b4 * p4 * (o4 + p4)
             )
-            cache = (x1, x2, x3, x4, p5, (E1, H1, E2, H2, E3, H3, E4, H4))
+            cached = True
             if not -1e9 < p1 + p2 + p3 + p4 + p5 < 1e9:
                 self._diverged(n_steps)
         self.motor_work += 0.5 * h * e_motor
@@ -330,14 +336,10 @@ class RigPlant(VisualSide):
         self.time = self.steps * h
         self.command = (u1, u2, u3, u4)
         if n_steps > 0:
-            self._cache = cache
+            self._cache = (x1, x2, x3, x4, p5, (E1, H1, E2, H2, E3, H3, E4, H4))
             self.torque = [t1, t2, t3, t4]
             self.creep_force = [G1, G2, G3, G4]
-            self._law_state = (
-                [E1, E2, E3, E4],
-                [cache[0], cache[1], cache[2], cache[3]],
-                [P1, P2, P3, P4],
-            )
+            self._law_state = ([E1, E2, E3, E4], [x1, x2, x3, x4], [P1, P2, P3, P4])
             # Any MuJoCo warning (bad qpos/qvel/qacc resets the state, a full contact or
             # constraint buffer drops forces): the run is no longer the rig's; counters are
             # zeroed by reset().
