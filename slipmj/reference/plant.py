@@ -67,6 +67,7 @@ class ReferencePlant:
         self.dt = float(dt)
         self.tolerance = float(tolerance)
         self.envelope = envelope or motor_envelope(model.params, "ideal")
+        self._h_constants: dict[float, tuple] = {}  # _constants(h), per (sub)step size
         self.reset([0.0] * 4, 0.0)
 
     def reset(self, omega_wheel: Sequence[float], omega_rail: float) -> None:
@@ -93,24 +94,37 @@ class ReferencePlant:
         the call's first step); the last commands are left in ``command``."""
         h = self.dt
         env = self.envelope
-        cmd = [float(x) for x in torque]
+        step, limit, isfinite = self._step, env.limit, math.isfinite
+        new_state = tuple.__new__  # SampleState(...) without its Python-level __new__
+        c1, c2, c3, c4 = (float(x) for x in torque)
         limited = env.enabled
         every = max(1, int(sample_every))
         next_sample = n_steps if sampler is None else every - self.steps % every
+        steps = self.steps
+        tq = [c1, c2, c3, c4]
         for n in range(n_steps):
             if n == next_sample:  # a controller sample: true speeds, last delivered torques
                 next_sample += every
-                om = self.omega
-                state = SampleState((om[0], om[1], om[2], om[3]), self.omega5, tuple(self.torque))
-                cmd = [float(x) for x in sampler(self.steps * h, state)]
-            tq = [env.limit(cmd[i], self.omega[i]) for i in range(4)] if limited else cmd
-            self._step(tq, h, 0)
-            self.torque = tq
-            self.steps += 1
-            self.time = self.steps * h
-            if not math.isfinite(self.omega5) or not math.isfinite(sum(self.omega)):
+                o1, o2, o3, o4 = self.omega
+                state = new_state(SampleState, ((o1, o2, o3, o4), self.omega5, tuple(tq)))
+                c1, c2, c3, c4 = sampler(steps * h, state)
+                c1, c2, c3, c4 = float(c1), float(c2), float(c3), float(c4)
+            if limited:
+                o1, o2, o3, o4 = self.omega
+                tq = [limit(c1, o1), limit(c2, o2), limit(c3, o3), limit(c4, o4)]
+            else:
+                tq = [c1, c2, c3, c4]
+            step(tq, h, 0)
+            steps += 1
+            o1, o2, o3, o4 = self.omega
+            if not (isfinite(self.omega5) and isfinite(o1 + o2 + o3 + o4)):
+                self.torque, self.steps, self.time = tq, steps, steps * h
                 raise SimulationDiverged(self.time, self.steps, self._state())
-        self.command = tuple(cmd)
+        self.steps = steps
+        self.time = steps * h
+        if n_steps > 0:
+            self.torque = tq
+        self.command = (c1, c2, c3, c4)
 
     # -- one (sub)step ---------------------------------------------------------------------
     def _step(self, tq: list[float], h: float, depth: int) -> None:
@@ -120,19 +134,51 @@ class ReferencePlant:
             self._step(tq, 0.5 * h, depth + 1)
             self._step(tq, 0.5 * h, depth + 1)
             return
-        om, om5, fs0 = self.omega, self.omega5, self._fs
+        o1, o2, o3, o4 = self.omega
+        om5 = self.omega5
+        n1, n2, n3, n4 = new
+        (f1, _, w1, _), (f2, _, w2, _), (f3, _, w3, _), (f4, _, w4, _) = self._fs
+        (F1, _, W1, _), (F2, _, W2, _), (F3, _, W3, _), (F4, _, W4, _) = fs1
+        t1, t2, t3, t4 = tq
         half = 0.5 * h
-        c = self.model.c
-        self.motor_work += half * sum(tq[i] * (om[i] + new[i]) for i in range(4))
-        self.creep_dissipation += half * sum(
-            fs0[i][0] * fs0[i][2] + fs1[i][0] * fs1[i][2] for i in range(4)
+        # the trapezoidal sums, in the order sum() over the four contacts adds them
+        self.motor_work += half * (
+            t1 * (o1 + n1) + t2 * (o2 + n2) + t3 * (o3 + n3) + t4 * (o4 + n4)
         )
-        self.bearing_dissipation += half * c * (om5 * om5 + new5 * new5)
+        self.creep_dissipation += half * (
+            (f1 * w1 + F1 * W1) + (f2 * w2 + F2 * W2) + (f3 * w3 + F3 * W3) + (f4 * w4 + F4 * W4)
+        )
+        self.bearing_dissipation += half * self.model.c * (om5 * om5 + new5 * new5)
         th = self.theta
-        for i in range(4):
-            th[i] += half * (om[i] + new[i])
+        th[0] += half * (o1 + n1)
+        th[1] += half * (o2 + n2)
+        th[2] += half * (o3 + n3)
+        th[3] += half * (o4 + n4)
         th[4] += half * (om5 + new5)
         self.omega, self.omega5, self._fs = new, new5, fs1
+
+    def _constants(self, h: float) -> tuple:
+        """What :meth:`_ros2` needs that depends only on the step ``h`` [s] and the model's
+        radii, inertias and damping (fixed after construction): computed once per step size,
+        by the same expressions (so the same bits) as written out in the step."""
+        table = self._h_constants
+        got = table.get(h)
+        if got is None:
+            m = self.model
+            r1, r2, r3, r4 = m.r
+            q1, q2, q3, q4 = m.R
+            j1, j2, j3, j4 = m.j_w
+            gh = GAMMA * h
+            hj = gh / m.j_eq
+            got = table[h] = (
+                (r1, r2, r3, r4, q1, q2, q3, q4, j1, j2, j3, j4, m.j_eq, m.c),
+                # h gamma r_i^2 / J_i
+                (gh * r1 * r1 / j1, gh * r2 * r2 / j2, gh * r3 * r3 / j3, gh * r4 * r4 / j4),
+                (gh * r1, gh * r2, gh * r3, gh * r4),  # the leading product of c_i
+                (-hj * q1 * r1, -hj * q2 * r2, -hj * q3 * r3, -hj * q4 * r4),  # of b_i
+                hj,
+            )
+        return got
 
     def _ros2(self, tq: list[float], h: float):
         """One ROS2 step of ``h`` from the current state: (omega (4), omega5, forces at the
@@ -140,24 +186,25 @@ class ReferencePlant:
         contacts in plain floats: it is where a closed-loop reference run spends its time."""
         m = self.model
         law, loads, mus, cs = m.law, m.normal_load, m.friction, m.contacts
-        r1, r2, r3, r4 = m.r
-        q1, q2, q3, q4 = m.R
-        j1, j2, j3, j4 = m.j_w
-        jeq, c = m.j_eq, m.c
+        consts, (g1, g2, g3, g4), (gr1, gr2, gr3, gr4), (nb1, nb2, nb3, nb4), hj = self._constants(
+            h
+        )
+        r1, r2, r3, r4, q1, q2, q3, q4, j1, j2, j3, j4, jeq, c = consts
+        N1, N2, N3, N4 = loads
+        m1, m2, m3, m4 = mus
+        k1_, k2_, k3_, k4_ = cs
         t1, t2, t3, t4 = tq
         o1, o2, o3, o4 = self.omega
         o5 = self.omega5
         (f1, d1, w1, v1), (f2, d2, w2, v2), (f3, d3, w3, v3), (f4, d4, w4, v4) = self._fs
-        gh = GAMMA * h
         # dF/dV = -(dF/dw) w / V (exact for a law of creepage alone); F is flat in V below
         # the laws' speed floor
         e1 = -w1 / v1 if abs(v1) > MIN_ROLLING_SPEED else 0.0
         e2 = -w2 / v2 if abs(v2) > MIN_ROLLING_SPEED else 0.0
         e3 = -w3 / v3 if abs(v3) > MIN_ROLLING_SPEED else 0.0
         e4 = -w4 / v4 if abs(v4) > MIN_ROLLING_SPEED else 0.0
-        # h gamma r_i^2 / J_i; a falling branch (Polach) makes the diagonal of I - gamma h J
-        # shrink: keep it >= 1/2
-        g1, g2, g3, g4 = gh * r1 * r1 / j1, gh * r2 * r2 / j2, gh * r3 * r3 / j3, gh * r4 * r4 / j4
+        # g_i = h gamma r_i^2 / J_i; a falling branch (Polach) makes the diagonal of
+        # I - gamma h J shrink: keep it >= 1/2
         x1, x2 = (d1 if d1 * g1 > -0.5 else -0.5 / g1), (d2 if d2 * g2 > -0.5 else -0.5 / g2)
         x3, x4 = (d3 if d3 * g3 > -0.5 else -0.5 / g3), (d4 if d4 * g4 > -0.5 else -0.5 / g4)
         dd1, dd2, dd3, dd4 = 1.0 + g1 * x1, 1.0 + g2 * x2, 1.0 + g3 * x3, 1.0 + g4 * x4
@@ -168,14 +215,8 @@ class ReferencePlant:
             q3 * x3 * (e3 - 1.0),
             q4 * x4 * (e4 - 1.0),
         )
-        c1, c2, c3, c4 = gh * r1 * p1 / j1, gh * r2 * p2 / j2, gh * r3 * p3 / j3, gh * r4 * p4 / j4
-        hj = gh / jeq
-        b1, b2, b3, b4 = (
-            -hj * q1 * r1 * x1,
-            -hj * q2 * r2 * x2,
-            -hj * q3 * r3 * x3,
-            -hj * q4 * r4 * x4,
-        )
+        c1, c2, c3, c4 = gr1 * p1 / j1, gr2 * p2 / j2, gr3 * p3 / j3, gr4 * p4 / j4
+        b1, b2, b3, b4 = nb1 * x1, nb2 * x2, nb3 * x3, nb4 * x4
         corner = 1.0 + hj * (c - q1 * p1 - q2 * p2 - q3 * p3 - q4 * p4)
         # Schur complement of the arrowhead: x5 = (b5 - sum row_i b_i / dd_i) / den
         u1, u2, u3, u4 = b1 / dd1, b2 / dd2, b3 / dd3, b4 / dd4
@@ -192,16 +233,17 @@ class ReferencePlant:
         s1, s2, s3, s4 = o1 + h * k1, o2 + h * k2, o3 + h * k3, o4 + h * k4
         V1, V2, V3, V4 = q1 * s5, q2 * s5, q3 * s5, q4 * s5
         W1, W2, W3, W4 = r1 * s1 - V1, r2 * s2 - V2, r3 * s3 - V3, r4 * s4 - V4
-        F1 = law(W1, V1, loads[0], mus[0], cs[0])[0]
-        F2 = law(W2, V2, loads[1], mus[1], cs[1])[0]
-        F3 = law(W3, V3, loads[2], mus[2], cs[2])[0]
-        F4 = law(W4, V4, loads[3], mus[3], cs[3])[0]
+        F1 = law(W1, V1, N1, m1, k1_)[0]
+        F2 = law(W2, V2, N2, m2, k2_)[0]
+        F3 = law(W3, V3, N3, m3, k3_)[0]
+        F4 = law(W4, V4, N4, m4, k4_)[0]
         tol = self.tolerance
+        l1, l2, l3, l4 = tol * m1 * N1, tol * m2 * N2, tol * m3 * N3, tol * m4 * N4
         lin = (
-            abs(F1 - f1 - d1 * (W1 - w1 + e1 * (V1 - v1))) <= tol * mus[0] * loads[0]
-            and abs(F2 - f2 - d2 * (W2 - w2 + e2 * (V2 - v2))) <= tol * mus[1] * loads[1]
-            and abs(F3 - f3 - d3 * (W3 - w3 + e3 * (V3 - v3))) <= tol * mus[2] * loads[2]
-            and abs(F4 - f4 - d4 * (W4 - w4 + e4 * (V4 - v4))) <= tol * mus[3] * loads[3]
+            abs(F1 - f1 - d1 * (W1 - w1 + e1 * (V1 - v1))) <= l1
+            and abs(F2 - f2 - d2 * (W2 - w2 + e2 * (V2 - v2))) <= l2
+            and abs(F3 - f3 - d3 * (W3 - w3 + e3 * (V3 - v3))) <= l3
+            and abs(F4 - f4 - d4 * (W4 - w4 + e4 * (V4 - v4))) <= l4
         )
         a1 = (t1 - r1 * F1) / j1 - 2.0 * k1
         a2 = (t2 - r2 * F2) / j2 - 2.0 * k2
@@ -218,16 +260,16 @@ class ReferencePlant:
         # the law at the end (the next step's start)
         V1, V2, V3, V4 = q1 * n5, q2 * n5, q3 * n5, q4 * n5
         W1, W2, W3, W4 = r1 * n1 - V1, r2 * n2 - V2, r3 * n3 - V3, r4 * n4 - V4
-        F1, D1 = law(W1, V1, loads[0], mus[0], cs[0])
-        F2, D2 = law(W2, V2, loads[1], mus[1], cs[1])
-        F3, D3 = law(W3, V3, loads[2], mus[2], cs[2])
-        F4, D4 = law(W4, V4, loads[3], mus[3], cs[3])
+        F1, D1 = law(W1, V1, N1, m1, k1_)
+        F2, D2 = law(W2, V2, N2, m2, k2_)
+        F3, D3 = law(W3, V3, N3, m3, k3_)
+        F4, D4 = law(W4, V4, N4, m4, k4_)
         lin = (
             lin
-            and abs(F1 - f1 - d1 * (W1 - w1 + e1 * (V1 - v1))) <= tol * mus[0] * loads[0]
-            and abs(F2 - f2 - d2 * (W2 - w2 + e2 * (V2 - v2))) <= tol * mus[1] * loads[1]
-            and abs(F3 - f3 - d3 * (W3 - w3 + e3 * (V3 - v3))) <= tol * mus[2] * loads[2]
-            and abs(F4 - f4 - d4 * (W4 - w4 + e4 * (V4 - v4))) <= tol * mus[3] * loads[3]
+            and abs(F1 - f1 - d1 * (W1 - w1 + e1 * (V1 - v1))) <= l1
+            and abs(F2 - f2 - d2 * (W2 - w2 + e2 * (V2 - v2))) <= l2
+            and abs(F3 - f3 - d3 * (W3 - w3 + e3 * (V3 - v3))) <= l3
+            and abs(F4 - f4 - d4 * (W4 - w4 + e4 * (V4 - v4))) <= l4
         )
         fs1 = [(F1, D1, W1, V1), (F2, D2, W2, V2), (F3, D3, W3, V3), (F4, D4, W4, V4)]
         return [n1, n2, n3, n4], n5, fs1, lin
