@@ -103,6 +103,29 @@ class RigPlant(VisualSide):
         self.wheel_mass, self.wheel_damping = s.wheel_mass, s.wheel_damping
         self.rail_mass, self.rail_damping = s.rail_mass, s.rail_damping
         self._ke = np.zeros(self.model.nv)
+        # what advance() unpacks on every call, computed once (the same expressions)
+        rig, h = self.rig, self.dt
+        r1, r2, r3, r4 = self.r
+        q1, q2, q3, q4 = self.big_r
+        i1, i2, i3, i4 = (1.0 / x for x in self.wheel_mass)
+        ir = 1.0 / self.rail_mass
+        self._step_constants = (
+            (*rig.wheel_dofs, rig.rail_dof),
+            rig.motor_ids,
+            rig.normal_force_adr,
+            self.r,
+            self.big_r,
+            (i1, i2, i3, i4),
+            self.wheel_damping,
+            (ir, self.rail_damping),
+            # h * alpha_i = h r_i^2 / J_i and h * beta * R_i = h R_i / J_eq (A's two parts)
+            (h * r1 * r1 * i1, h * r2 * r2 * i2, h * r3 * r3 * i3, h * r4 * r4 * i4),
+            (h * q1 * ir, h * q2 * ir, h * q3 * ir, h * q4 * ir),
+        )
+        # MuJoCo's arrays as memoryviews (the same doubles, half the cost of numpy's scalar
+        # indexing); MjData's buffers live as long as the data
+        d = self.data
+        self._views = tuple(memoryview(a) for a in (d.qvel, d.qfrc_applied, d.ctrl, d.sensordata))
 
     # -- Plant protocol ------------------------------------------------------------------------
     def reset(self, omega_wheel: Sequence[float], omega_rail: float) -> None:
@@ -191,31 +214,31 @@ class RigPlant(VisualSide):
 
         The loop is written out for the four contacts in plain floats (no numpy per step):
         it is where the run's time goes. MuJoCo's arrays are read and written through
-        memoryviews (the same doubles, half the cost of numpy's scalar indexing), and the
-        previous step's end-of-step law values stay in locals.
+        memoryviews, the constants come from one tuple made once, and the previous step's
+        end-of-step law values stay in locals.
         """
-        m, d, rig = self.model, self.data, self.rig
+        m, d = self.model, self.data
         law, env = self.law, self.envelope
         step1, step2 = mujoco.mj_step1, mujoco.mj_step2
-        qvel, qfrc = memoryview(d.qvel), memoryview(d.qfrc_applied)
-        ctrl, sens = memoryview(d.ctrl), memoryview(d.sensordata)
+        qvel, qfrc, ctrl, sens = self._views
         new_state = tuple.__new__  # SampleState(...) without its Python-level __new__
         h = self.dt
         mu1, mu2, mu3, mu4 = self.friction
-        e1, e2, e3, e4 = (self.tolerance * x for x in self.friction)
+        tol = self.tolerance
+        e1, e2, e3, e4 = tol * mu1, tol * mu2, tol * mu3, tol * mu4
         c1, c2, c3, c4 = self.contacts
-        k1, k2, k3, k4 = rig.wheel_dofs
-        kr = rig.rail_dof
-        a1, a2, a3, a4 = rig.motor_ids
-        s1, s2, s3, s4 = rig.normal_force_adr
-        r1, r2, r3, r4 = self.r
-        q1, q2, q3, q4 = self.big_r
-        i1, i2, i3, i4 = (1.0 / x for x in self.wheel_mass)
-        b1, b2, b3, b4 = self.wheel_damping
-        ir, br = 1.0 / self.rail_mass, self.rail_damping
-        # h * alpha_i = h r_i^2 / J_i and h * beta * R_i = h R_i / J_eq (A's two parts)
-        ha1, ha2, ha3, ha4 = h * r1 * r1 * i1, h * r2 * r2 * i2, h * r3 * r3 * i3, h * r4 * r4 * i4
-        hb1, hb2, hb3, hb4 = h * q1 * ir, h * q2 * ir, h * q3 * ir, h * q4 * ir
+        (
+            (k1, k2, k3, k4, kr),
+            (a1, a2, a3, a4),
+            (s1, s2, s3, s4),
+            (r1, r2, r3, r4),
+            (q1, q2, q3, q4),
+            (i1, i2, i3, i4),
+            (b1, b2, b3, b4),
+            (ir, br),
+            (ha1, ha2, ha3, ha4),
+            (hb1, hb2, hb3, hb4),
+        ) = self._step_constants
         u1, u2, u3, u4 = (float(x) for x in torque)
         limited = env.enabled
         t1, t2, t3, t4 = u1, u2, u3, u4
