@@ -164,15 +164,26 @@ class RigPlant(VisualSide):
         return tuple(float(s[a]) for a in self.rig.normal_force_adr)
 
     def snapshot(self) -> tuple[float, ...]:
-        w_list, o5 = self.measured_speeds()
-        forces, slips, speeds = self._law_state
+        v, _, _, s = self._views
+        k1, k2, k3, k4, kr = self._step_constants[0]
+        n1, n2, n3, n4 = self._step_constants[2]
+        forces, (w1, w2, w3, w4), (V1, V2, V3, V4) = self._law_state
         return (
             self.time,
-            *w_list,
-            o5,
-            *(creepage(slips[i], speeds[i]) for i in range(N_AXLES)),
+            v[k1],
+            v[k2],
+            v[k3],
+            v[k4],
+            v[kr],
+            creepage(w1, V1),
+            creepage(w2, V2),
+            creepage(w3, V3),
+            creepage(w4, V4),
             *forces,
-            *self.normal_loads(),
+            s[n1],
+            s[n2],
+            s[n3],
+            s[n4],
             *self.torque,
         )
 
