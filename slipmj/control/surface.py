@@ -67,49 +67,34 @@ class CompiledSurface:
         self._ie = (self._ne - 1) / (self._e1 - self._e0)
         self._ir = (self._nr - 1) / (self._r1 - self._r0)
         self._z = [float(v) for v in values.ravel()]  # row-major: index i * nr + j
-        # everything __call__ reads, unpacked in one step (cheaper than a dozen attributes)
-        self._hot = (
-            self._e0,
-            self._e1,
-            self._ie,
-            self._ne - 1.0,
-            self._ne - 2,
-            self._r0,
-            self._r1,
-            self._ir,
-            self._nr - 1.0,
-            self._nr - 2,
-            self._nr,
-            self._z,
-        )
         self.output_range = (float(values.min()), float(values.max()))
 
     def __call__(self, error: float, rate: float) -> float:
         """Torque rate u [1] at slip error ``error`` and slip rate ``rate`` (both normalised)."""
-        e0, e1, ie, e_last, i_max, r0, r1, ir, r_last, j_max, nr, z = self._hot
-        if error <= e0:
+        if error <= self._e0:
             fe = 0.0
-        elif error >= e1:
-            fe = e_last
+        elif error >= self._e1:
+            fe = self._ne - 1.0
         else:
-            fe = (error - e0) * ie
-        if rate <= r0:
+            fe = (error - self._e0) * self._ie
+        if rate <= self._r0:
             fr = 0.0
-        elif rate >= r1:
-            fr = r_last
+        elif rate >= self._r1:
+            fr = self._nr - 1.0
         else:
-            fr = (rate - r0) * ir
+            fr = (rate - self._r0) * self._ir
         i = int(fe)
-        if i > i_max:
-            i = i_max
+        if i > self._ne - 2:
+            i = self._ne - 2
         j = int(fr)
-        if j > j_max:
-            j = j_max
+        if j > self._nr - 2:
+            j = self._nr - 2
         ae = fe - i
         ar = fr - j
-        k = i * nr + j
-        lo = z[k] + (z[k + nr] - z[k]) * ae
-        hi = z[k + 1] + (z[k + nr + 1] - z[k + 1]) * ae
+        z = self._z
+        k = i * self._nr + j
+        lo = z[k] + (z[k + self._nr] - z[k]) * ae
+        hi = z[k + 1] + (z[k + self._nr + 1] - z[k + 1]) * ae
         return lo + (hi - lo) * ar
 
     def evaluate(self, error, rate) -> np.ndarray:
