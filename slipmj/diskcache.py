@@ -70,7 +70,9 @@ def canonical(obj: Any) -> Any:
 def source_digest(patterns: tuple[str, ...]) -> str:
     """sha256 of the files matching ``patterns`` (globs relative to the package's parent
     folder, e.g. ``slipmj/contact/*.py``), names and bytes, in sorted order. Once per process."""
-    h = hashlib.sha256()
+    from slipmj import __version__  # also keys a tree whose sources are not on disk
+
+    h = hashlib.sha256(__version__.encode())
     for pattern in patterns:
         for path in sorted(_ROOT.glob(pattern)):
             h.update(path.relative_to(_ROOT).as_posix().encode())

@@ -40,10 +40,15 @@ import mujoco
 import numpy as np
 
 from slipmj.contact import SheLaw, contact_coefficients, creepage, resolve_creep_law
-from slipmj.engine.redo import backward_euler
-from slipmj.engine.structure import contact_jacobian, quiet_mujoco_log, spin_structure
+from slipmj.engine.redo import backward_euler, diverged
+from slipmj.engine.structure import (
+    contact_jacobian,
+    quiet_mujoco_log,
+    spin_structure,
+    step_constants,
+)
 from slipmj.engine.visual_side import VisualSide
-from slipmj.errors import InputError, SimulationDiverged
+from slipmj.errors import InputError
 from slipmj.mjcf.cache import cached_rig
 from slipmj.mjcf.inertia import RigInertias, rig_inertias
 from slipmj.mjcf.model import RigModel
@@ -104,24 +109,7 @@ class RigPlant(VisualSide):
         self.rail_mass, self.rail_damping = s.rail_mass, s.rail_damping
         self._ke = np.zeros(self.model.nv)
         # what advance() unpacks on every call, computed once (the same expressions)
-        rig, h = self.rig, self.dt
-        r1, r2, r3, r4 = self.r
-        q1, q2, q3, q4 = self.big_r
-        i1, i2, i3, i4 = (1.0 / x for x in self.wheel_mass)
-        ir = 1.0 / self.rail_mass
-        self._step_constants = (
-            (*rig.wheel_dofs, rig.rail_dof),
-            rig.motor_ids,
-            rig.normal_force_adr,
-            self.r,
-            self.big_r,
-            (i1, i2, i3, i4),
-            self.wheel_damping,
-            (ir, self.rail_damping),
-            # h * alpha_i = h r_i^2 / J_i and h * beta * R_i = h R_i / J_eq (A's two parts)
-            (h * r1 * r1 * i1, h * r2 * r2 * i2, h * r3 * r3 * i3, h * r4 * r4 * i4),
-            (h * q1 * ir, h * q2 * ir, h * q3 * ir, h * q4 * ir),
-        )
+        self._step_constants = step_constants(s, self.rig, self.dt)
         # MuJoCo's arrays as memoryviews (the same doubles, half the cost of numpy's scalar
         # indexing); MjData's buffers live as long as the data
         d = self.data
@@ -383,14 +371,7 @@ class RigPlant(VisualSide):
 
     _backward_euler = backward_euler  # step 4's redo, the rare path (slipmj.engine.redo)
 
-    def _diverged(self, n_steps: int, quantity: str = "wheel and rail speeds") -> None:
-        w_list, o5 = self.measured_speeds()
-        raise SimulationDiverged(
-            self.time + n_steps * self.dt,
-            self.steps + n_steps,
-            {"omega_wheel": [round(x, 6) for x in w_list], "omega_rail": o5},
-            quantity=quantity,
-        )
+    _diverged = diverged  # raises SimulationDiverged (slipmj.engine.redo)
 
 
 def make_rig_plant(

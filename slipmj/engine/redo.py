@@ -1,11 +1,25 @@
-"""Step 4's redo (the rare path): the backward-Euler creep forces of a step that crossed the
-adhesion peak, for :class:`slipmj.engine.plant.RigPlant` (:func:`backward_euler`, its
-``_backward_euler``) and, per contact, for the compliant rig too (:func:`solve_contact`).
+"""The rare paths of :class:`slipmj.engine.plant.RigPlant`: step 4's redo, the backward-Euler
+creep forces of a step that crossed the adhesion peak (:func:`backward_euler`, its
+``_backward_euler``; per contact, :func:`solve_contact`, for the compliant rig too), and the
+divergence report (:func:`diverged`).
 """
 
 from __future__ import annotations
 
+from slipmj.errors import SimulationDiverged
 from slipmj.params import N_AXLES
+
+
+def diverged(plant, n_steps: int, quantity: str = "wheel and rail speeds") -> None:
+    """Raise :class:`SimulationDiverged` for ``plant`` (a RigPlant) ``n_steps`` into its
+    current advance() call, naming ``quantity`` and the speeds now."""
+    w_list, o5 = plant.measured_speeds()
+    raise SimulationDiverged(
+        plant.time + n_steps * plant.dt,
+        plant.steps + n_steps,
+        {"omega_wheel": [round(x, 6) for x in w_list], "omega_rail": o5},
+        quantity=quantity,
+    )
 
 
 def backward_euler(plant, omega, guess, torque, loads):

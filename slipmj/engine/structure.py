@@ -80,6 +80,29 @@ def spin_structure(m: mujoco.MjModel, rig: RigModel, h: float) -> SpinStructure:
     )
 
 
+def step_constants(s: SpinStructure, rig: RigModel, h: float) -> tuple:
+    """The constants :meth:`slipmj.engine.plant.RigPlant.advance` unpacks on every call, in
+    its order: dof ids (4 wheels, rail), motor ids, normal-force sensor addresses, r_i, R_i,
+    1/M~_i, b_i, (1/M~_rail, b_rail), h alpha_i = h r_i^2 / M~_i and h beta R_i = h R_i /
+    M~_rail (A's two parts). The same expressions the step once evaluated per call."""
+    r1, r2, r3, r4 = s.r
+    q1, q2, q3, q4 = s.big_r
+    i1, i2, i3, i4 = (1.0 / x for x in s.wheel_mass)
+    ir = 1.0 / s.rail_mass
+    return (
+        (*rig.wheel_dofs, rig.rail_dof),
+        rig.motor_ids,
+        rig.normal_force_adr,
+        s.r,
+        s.big_r,
+        (i1, i2, i3, i4),
+        s.wheel_damping,
+        (ir, s.rail_damping),
+        (h * r1 * r1 * i1, h * r2 * r2 * i2, h * r3 * r3 * i3, h * r4 * r4 * i4),
+        (h * q1 * ir, h * q2 * ir, h * q3 * ir, h * q4 * ir),
+    )
+
+
 def contact_jacobian(m: mujoco.MjModel, d: mujoco.MjData, rig: RigModel) -> np.ndarray:
     """Slip-velocity Jacobian (4 x nv): row i maps qvel to w_i = t_i . (v_wheel - v_rail) at
     the contact points (the wheel's rim point r_i from its centre towards the shaft, the large
