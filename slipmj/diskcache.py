@@ -20,6 +20,7 @@ import hashlib
 import json
 import os
 import tempfile
+import zipfile
 from collections.abc import Callable, Sequence
 from functools import cache
 from pathlib import Path
@@ -124,19 +125,20 @@ def memo(
     path = folder / f"{kind}-{full_key[:32]}.json"
     try:
         entry = json.loads(path.read_bytes())
-        if entry["key"] == full_key:
+        if entry["key"] == full_key and entry["sha256"] == digest(entry["value"]):
             return entry["value"]
     except (OSError, ValueError, KeyError, TypeError):
-        pass  # absent, truncated or not ours: recompute
-    text = json.dumps({"key": full_key, "value": compute()})
+        pass  # absent, truncated, edited or not ours: recompute
+    value = json.loads(json.dumps(compute()))
+    text = json.dumps({"key": full_key, "sha256": digest(value), "value": value})
     write_atomic(path, text.encode("utf-8"))
-    return json.loads(text)["value"]
+    return value
 
 
 def memo_arrays(kind: str, key: str, compute: Callable[[], Sequence[Any]]) -> list:
     """``compute()``'s list of numpy arrays, from the cache when an entry of ``kind`` for
     ``key`` (a hex digest of everything they come from) is there, else computed and stored
-    (``.npz``, exact bytes and dtypes)."""
+    (``.npz``, exact bytes and dtypes; the zip's CRCs catch a damaged file)."""
     import io
 
     import numpy as np
@@ -149,7 +151,7 @@ def memo_arrays(kind: str, key: str, compute: Callable[[], Sequence[Any]]) -> li
         with np.load(path, allow_pickle=False) as z:
             if str(z["key"]) == key:
                 return [z[f"a{i}"] for i in range(int(z["count"]))]
-    except (OSError, ValueError, KeyError, EOFError):
+    except (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile):
         pass  # absent, truncated or not ours: recompute
     arrays = [np.asarray(a) for a in compute()]
     buf = io.BytesIO()

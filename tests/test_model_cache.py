@@ -194,3 +194,42 @@ def test_peak_queries_cached_equal_computed(folder, params, monkeypatch):
 
     assert slip_targets(params, user_law, 0.9, 50.0) == computed
     assert len(list(folder.glob("peaks-targets-*.json"))) == 2
+
+
+@pytest.mark.parametrize("damage", ["garbage", "edited_value"])
+def test_a_corrupt_peak_entry_is_recomputed(folder, params, monkeypatch, damage):
+    law = SheLaw()
+    monkeypatch.setenv(CACHE_ENV, "off")
+    computed = slip_targets(params, law, 0.9, 50.0)
+    monkeypatch.setenv(CACHE_ENV, str(folder))
+    slip_targets(params, law, 0.9, 50.0)
+    (path,) = folder.glob("peaks-targets-*.json")
+    if damage == "garbage":
+        path.write_text("{not json")
+    else:  # valid JSON, right key, a number changed: the value's hash no longer matches
+        entry = json.loads(path.read_text())
+        entry["value"][0] *= 2.0
+        path.write_text(json.dumps(entry))
+    assert slip_targets(params, law, 0.9, 50.0) == computed
+    assert json.loads(path.read_text())["value"] == computed  # rewritten
+
+
+def test_mesh_normals_cached_equal_trimesh(folder, params):
+    from slipmj.viz.rig3d import mesh_normals, vertex_normals
+
+    full = compile_rig(params).model
+    meshes = []
+    for i in range(3):
+        v0, nv = full.mesh_vertadr[i], full.mesh_vertnum[i]
+        f0, nf = full.mesh_faceadr[i], full.mesh_facenum[i]
+        meshes.append(
+            (full.mesh_vert[v0 : v0 + nv].astype(np.float32), full.mesh_face[f0 : f0 + nf])
+        )
+    first = mesh_normals(meshes)  # computed by trimesh, stored
+    (path,) = folder.glob("normals-*.npz")
+    again = mesh_normals(meshes)  # read back
+    for (v, f), a, b in zip(meshes, first, again, strict=True):
+        ref = vertex_normals(v, f)
+        assert a.dtype == b.dtype == ref.dtype and np.array_equal(a, ref) and np.array_equal(b, ref)
+    path.write_bytes(path.read_bytes()[:100])  # truncated: recomputed
+    assert all(np.array_equal(a, b) for a, b in zip(mesh_normals(meshes), first, strict=True))
