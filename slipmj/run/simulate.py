@@ -38,10 +38,10 @@ def reference_model(config: RunConfig) -> ReferenceModel:
     """The 10-state model of the run: J_w, J_eq from the set, or (``inertias='rig'``) the
     3D rig's mesh mass properties, so that it is the rig's independent twin."""
     if config.inertias == "rig":
+        from slipmj.mjcf.cache import cached_rig  # the compiled rig, from the user cache
         from slipmj.mjcf.inertia import rig_inertias
-        from slipmj.mjcf.model import compile_rig
 
-        j = rig_inertias(compile_rig(config.params, physics_only=True).model)
+        j = rig_inertias(cached_rig(config.params).model)
         return ReferenceModel(
             config.params, config.creep_law, wheel_inertia=j.wheel, rail_inertia=j.rail
         )
