@@ -186,9 +186,8 @@ class ReferencePlant:
         contacts in plain floats: it is where a closed-loop reference run spends its time."""
         m = self.model
         law, loads, mus, cs = m.law, m.normal_load, m.friction, m.contacts
-        consts, (g1, g2, g3, g4), (gr1, gr2, gr3, gr4), (nb1, nb2, nb3, nb4), hj = self._constants(
-            h
-        )
+        hc = self._h_constants.get(h) or self._constants(h)
+        consts, (g1, g2, g3, g4), (gr1, gr2, gr3, gr4), (nb1, nb2, nb3, nb4), hj = hc
         r1, r2, r3, r4, q1, q2, q3, q4, j1, j2, j3, j4, jeq, c = consts
         N1, N2, N3, N4 = loads
         m1, m2, m3, m4 = mus
