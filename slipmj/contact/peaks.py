@@ -9,7 +9,9 @@ of it by scipy.optimize.brentq.
 from __future__ import annotations
 
 import dataclasses
+import sys
 from collections.abc import Callable, Sequence
+from pathlib import Path
 
 import numpy as np
 
@@ -111,14 +113,26 @@ def _law_key(law: Callable):
     return None
 
 
+def _law_source(law: Callable) -> tuple[str, ...]:
+    """The source file of the law's class (relative to the package's parent), for the key."""
+    path = getattr(sys.modules.get(type(law).__module__), "__file__", None)
+    root = Path(__file__).resolve().parents[2]
+    try:
+        return (Path(path).resolve().relative_to(root).as_posix(),) if path else ()
+    except ValueError:
+        return ()
+
+
 def _cached(kind: str, params: RigParameters, law: Callable, args: tuple, compute: Callable):
     """``compute()`` through the user cache (slipmj.diskcache) for a shipped law: these
-    queries (scipy.optimize, ~1 s with its import) are most of a short run's start-up."""
+    queries (scipy.optimize, ~1 s with its import) are most of a short run's start-up. The
+    key holds the set's values, the law's class and fields, the arguments and the source of
+    slipmj.contact, slipmj.params and the law's own module."""
     law_key = _law_key(law)
     if law_key is None:
         return compute()
     key = {"params": canonical(params), "law": law_key, "args": canonical(args)}
-    return memo(f"peaks-{kind}", key, compute, code=PEAK_CODE)
+    return memo(f"peaks-{kind}", key, compute, code=PEAK_CODE + _law_source(law))
 
 
 def slip_targets(
