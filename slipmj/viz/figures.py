@@ -31,9 +31,25 @@ def _steady(ax, values) -> None:
         ax.set_ylim(*rng)
 
 
+FUZZY_CONTROLLERS = ("paper-fuzzy", "fuzzy")
+"""Controllers built on the paper's rule base: their runs get the control-surface figure."""
+
+
+def controller_name(result) -> str | None:
+    """The run's controller as its scenario names it (a shipped name or ``module:Class``)."""
+    config = getattr(result, "config", None)
+    scenario = getattr(config, "scenario", None)
+    if scenario is None:
+        return None
+    return scenario.to_dict().get("control", {}).get("controller")
+
+
 def _title(result) -> str:
     s = result.summary
     ctl = s["control"] + (f", {s['selection']}" if s.get("selection") else "")
+    name = controller_name(result)
+    if name and s["control"] != "none":
+        ctl = f"{name} per {ctl}"
     return f"{s['scenario']} — {s['model']} model, control: {ctl}, motor: {s['motor']}"
 
 
@@ -140,20 +156,44 @@ def torque_plot(result) -> Figure:
     return fig
 
 
+def _axle_series(s, name: str) -> np.ndarray | None:
+    """The controller's per-axle telemetry ``control_<name>_1..4`` as (n, 4), or None."""
+    keys = [f"control_{name}_{i + 1}" for i in range(4)]
+    if not all(k in s for k in keys):
+        return None
+    return np.column_stack([s[k] for k in keys])
+
+
 def control_plot(result) -> Figure:
-    """The controller's inputs (slip error) and outputs (torque command) per axle."""
+    """What the controller saw and did, per axle: for the paper's controller its slip error
+    and torque command (the paper's Figs 6-11); for any other controller (shipped or a
+    user's, behind the measured-signal seam) the true creepage with the controller's slip
+    target where it reports one, and the torque command against the delivered torque."""
     s = result.series
     t = s["t"]
     fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
+    slip_error = _axle_series(s, "slip_error")
+    if slip_error is not None:  # paper-fuzzy's own telemetry
+        top, top_label, command = slip_error, "slip error (ξ − ξ*)/ξ* [1]", "torque"
+        ax1.set_yscale("symlog", linthresh=0.1)
+    else:
+        top, top_label, command = s["creepage"], "creepage ξ [1], --: target", "torque_command"
+        # symlog: the start's 50 % creepage and the 1e-3 operating creepage on one axis
+        ax1.set_yscale("symlog", linthresh=1e-3)
+        target = _axle_series(s, "slip_target")
+        if target is not None:
+            for i in range(4):
+                ax1.plot(t, target[:, i], color=f"C{i}", lw=0.8, ls="--", alpha=0.7)
+    commands = _axle_series(s, command)
     for i in range(4):
-        ax1.plot(
-            t, s[f"control_slip_error_{i + 1}"], **axle_style(i, len(t)), label=f"axle {i + 1}"
-        )
-        ax2.plot(t, s[f"control_torque_{i + 1}"], **axle_style(i, len(t)))
-    ax1.set_ylabel("slip error (ξ − ξ*)/ξ* [1]")
-    ax1.set_yscale("symlog", linthresh=0.1)
-    _axle_legend(ax1, np.column_stack([s[f"control_slip_error_{i + 1}"] for i in range(4)]))
-    ax2.set_ylabel("torque command [N·m]")
+        ax1.plot(t, top[:, i], **axle_style(i, len(t)), label=f"axle {i + 1}")
+        if commands is not None:
+            ax2.plot(t, commands[:, i], **axle_style(i, len(t)))
+        if slip_error is None:  # the drive's delivered torque beside the command
+            ax2.plot(t, s["torque"][:, i], color=f"C{i}", lw=0.8, ls=":", alpha=0.8)
+    ax1.set_ylabel(top_label)
+    _axle_legend(ax1, top)
+    ax2.set_ylabel("torque command [N·m]" + ("" if slip_error is not None else ", ··: delivered"))
     ax2.set_xlabel("t [s]")
     for ax in (ax1, ax2):
         ax.grid(alpha=0.3)
@@ -192,6 +232,13 @@ def make_figure(result, kind: str) -> Figure:
         raise InputError("plot()", "kind", kind, "one of " + ", ".join(PLOTS))
     if kind in ("control", "surface") and result.summary.get("control") in (None, "none"):
         raise InputError("plot()", "kind", kind, "a controlled run (this one is open loop)")
+    if kind == "surface" and controller_name(result) not in (None, *FUZZY_CONTROLLERS):
+        raise InputError(
+            "plot()",
+            "kind",
+            kind,
+            "a run of a fuzzy controller (" + ", ".join(FUZZY_CONTROLLERS) + ")",
+        )
     return PLOTS[kind](result)
 
 
@@ -201,7 +248,9 @@ def write_run_figures(result, folder: Path) -> list[Path]:
     out = []
     kinds = ["speeds", "creepage", "torque"]
     if result.summary.get("control") not in (None, "none"):
-        kinds += ["control", "surface"]
+        kinds.append("control")
+        if controller_name(result) in (None, *FUZZY_CONTROLLERS):
+            kinds.append("surface")
     for kind in kinds:
         path = folder / FILE_NAMES[kind]
         fig = PLOTS[kind](result)
