@@ -33,8 +33,9 @@ def test_rotor_split_keeps_the_rigid_inertia():
 
 def test_rigid_coupling_is_the_rigid_rig():
     """All couplings rigid: the compliant plant equals RigPlant (same step, eliminated
-    constraint) to rounding; 2 s of sec. 5's start (1 N*m on disc 1), through adhesion."""
-    p = _params()
+    constraint) to rounding; 2 s of sec. 5's start (1 N*m on disc 1), through adhesion.
+    (The set's default is now the catalogue coupling, issue 12: "rigid" is asked for.)"""
+    p = _params({"coupling.stiffness": "rigid"})
     a, b = make_rig_plant(p), make_compliant_plant(p)
     for pl in (a, b):
         pl.reset([0.0] * 4, 1.0)
@@ -43,6 +44,26 @@ def test_rigid_coupling_is_the_rigid_rig():
     sb = np.array(b.snapshot()[: len(sa)])
     assert np.allclose(sa, sb, rtol=1e-10, atol=1e-9)  # measured ~1e-14
     assert b.motor_work == pytest.approx(a.motor_work, rel=1e-10)
+
+
+def test_shipped_default_is_the_catalogue_coupling_and_paper_scenarios_are_rigid():
+    """The set's [coupling] is the ROTEX 19's (k, psi); its damping is psi's viscous
+    equivalent at the coupling mode, c = psi k / (2 pi sqrt(k / J_r)) (closed form). Per-axle
+    overrides win over it; the paper's four scenarios keep the paper's rigid drive train."""
+    from slipmj.api import configure
+    from slipmj.drivetrain import coupling_settings
+
+    p = _params()
+    k, psi, j_r = ROTEX_19_92SHA.stiffness, ROTEX_19_92SHA.relative_damping, 0.0025
+    cs = coupling_settings(p)
+    assert cs.stiffness == (k,) * 4
+    assert cs.damping[0] == pytest.approx(psi * k / (2 * math.pi * math.sqrt(k / j_r)), rel=1e-12)
+    over = coupling_settings(
+        _params({"axles.2.coupling_stiffness": "rigid", "axles.3.coupling_damping": 0.5})
+    )
+    assert over.stiffness[1] is None and over.damping[2] == 0.5 and over.stiffness[2] == k
+    for name in ("paper-no-control", "paper-case1", "paper-case2", "paper-case3"):
+        assert not coupling_settings(configure(name, t_end=0.01).params).compliant, name
 
 
 def test_coupling_mode_against_closed_form():

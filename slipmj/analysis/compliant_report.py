@@ -39,8 +39,8 @@ def drive_torsion_params(damping: float | None):
     """drive-torsion's parameters with the coupling damping replaced; None = rigid."""
     over = dict(load_scenario("drive-torsion").param_overrides)
     if damping is None:
-        over.pop("coupling.stiffness")
         over.pop("coupling.damping")
+        over["coupling.stiffness"] = "rigid"
     else:
         over["coupling.damping"] = damping
     return _params(over)

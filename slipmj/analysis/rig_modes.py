@@ -15,7 +15,7 @@ from slipmj.analysis.modes import Mode, jacobian_fd, modes_of_step_map
 
 _KEPT = (
     "steps", "time", "motor_work", "creep_dissipation", "bearing_dissipation",
-    "coupling_dissipation", "motor_state", "torque", "creep_force", "coupling_torque",
+    "coupling_dissipation", "shaft_work", "motor_state", "torque", "creep_force", "coupling_torque",
     "_cache", "_law_state", "iterations",
 )  # fmt: skip
 """Plant attributes one step changes: restored after the differences."""

@@ -19,7 +19,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from slipmj.params import N_AXLES, RigParameters
+from slipmj.params import RigParameters
 
 
 @dataclass(frozen=True)
@@ -73,22 +73,27 @@ class CouplingSettings:
 
 
 def coupling_settings(params: RigParameters) -> CouplingSettings:
-    """The set's ``[coupling]`` section (validated by the parameter schema) as settings.
+    """Every axle's coupling (``axles.N.coupling_stiffness`` / ``coupling_damping`` over the
+    ``[coupling]`` section's; validated by the parameter schema).
 
-    Absent stiffness: rigid (today's model). Absent damping with a stiffness: 0."""
-    table = params.raw.get("coupling", {}) or {}
-
-    def value(name: str) -> float | None:
-        entry = table.get(name)
-        if entry is None:
-            return None
-        return float(entry["value"] if isinstance(entry, dict) else entry)
-
-    k, c = value("stiffness"), value("damping")
-    return CouplingSettings(
-        stiffness=tuple(k for _ in range(N_AXLES)),
-        damping=tuple((c or 0.0) for _ in range(N_AXLES)),
-    )
+    Stiffness absent or "rigid": rigid (today's model). Damping absent: from the section's
+    ``relative_damping`` psi at the coupling mode's own frequency sqrt(k / J_rotor)
+    (:func:`damping_from_relative_damping`), else 0."""
+    psi_entry = (params.raw.get("coupling", {}) or {}).get("relative_damping")
+    psi = None if psi_entry is None else float(psi_entry["value"])
+    j_rotor = params.wheel.rotor_inertia
+    ks, cs = [], []
+    for a in params.axles:
+        k, c = a.coupling_stiffness, a.coupling_damping
+        if c is None:
+            c = (
+                0.0
+                if (k is None or psi is None)
+                else (damping_from_relative_damping(k, psi, math.sqrt(k / j_rotor)))
+            )
+        ks.append(k)
+        cs.append(float(c))
+    return CouplingSettings(stiffness=tuple(ks), damping=tuple(cs))
 
 
 def catalogue_overrides(

@@ -5,23 +5,51 @@ diameter d: k_j = G J_p / L_j, J_p = pi d^4 / 32, G = E / (2 (1 + nu)), L_j the 
 set's disc positions. With each disc's polar inertia (the set's: 1/2 (W/g) R^2, plus a quarter
 of the shaft's) the free-free chain's natural frequencies follow from K v = w^2 M v.
 
-This module is the estimate that decides whether the compliant rig must model it: the lowest
-shaft mode is ~1.5 kHz and the twist under the motors' torque ~1e-7 rad, so the four discs are
-one rigid body to far better than any result's precision (docs/compliant-rig.md). The plant
-keeps the shaft rigid; MATERIAL_LOSS_FACTOR is stated for completeness.
+``shaft.torsion = "elastic"`` makes the compliant rig model it (slipmj.engine.compliant):
+each segment a spring k_j with the viscous damper c_j = eta k_j / w_1 equivalent to the
+material loss factor ``shaft.loss_factor`` eta at the chain's lowest mode w_1 (hysteretic
+damping dissipates pi eta k x^2 per cycle, a damper pi c w x^2). The lowest mode is ~1.2 kHz
+and the twist under the motors' torque ~1e-7 rad: "rigid" (the default) is the paper's one
+body, and what every shipped result uses (docs/compliant-rig.md).
 """
 
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
 from slipmj.params import RigParameters
 
 MATERIAL_LOSS_FACTOR = 1e-3
-"""Structural steel's material loss factor eta [1] (inferred: 1e-4 to 1e-3 in the damping
-literature; the upper end, to include the fits of the discs on the shaft)."""
+"""eta [1] when the set gives no ``shaft.loss_factor`` (the shipped set states its own)."""
+
+
+@dataclass(frozen=True)
+class ShaftSettings:
+    """Elastic shaft: segment stiffnesses [N m/rad] and dampers [N m s/rad] between nodes
+    j and j+1, and the lowest free-free mode they were matched at [Hz]."""
+
+    stiffness: tuple[float, ...]
+    damping: tuple[float, ...]
+    lowest_mode_hz: float
+
+
+def shaft_torsion(params: RigParameters) -> str:
+    """'rigid' (absent key) or 'elastic'."""
+    return params.shaft.torsion or "rigid"
+
+
+def shaft_settings(params: RigParameters, inertias) -> ShaftSettings:
+    """The elastic shaft's springs and dampers for node ``inertias`` [kg m^2] (the compiled
+    rig's, slipmj.mjcf.compliance.node_inertias)."""
+    k = segment_stiffnesses(params)
+    eta = params.shaft.loss_factor
+    eta = MATERIAL_LOSS_FACTOR if eta is None else eta
+    f1 = float(chain_frequencies(inertias, k)[1])
+    w1 = 2.0 * math.pi * f1
+    return ShaftSettings(tuple(k), tuple(eta * kj / w1 for kj in k), f1)
 
 
 def segment_stiffnesses(params: RigParameters) -> list[float]:

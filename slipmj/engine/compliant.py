@@ -29,23 +29,31 @@ from dataclasses import replace
 import mujoco
 import numpy as np
 
-from slipmj.analysis.modes import Mode
-from slipmj.analysis.rig_modes import plant_modes
-from slipmj.contact import SheLaw, contact_coefficients, creepage, resolve_creep_law
+from slipmj.contact import SheLaw, contact_coefficients, resolve_creep_law
 from slipmj.drivetrain import coupling_settings, induction_motor
 from slipmj.drivetrain.bearing import shaft_friction
-from slipmj.drivetrain.preload import preload_settings
+from slipmj.drivetrain.preload import approach_function, preload_settings
+from slipmj.drivetrain.shaft import shaft_settings, shaft_torsion
 from slipmj.engine.compliant_loop import run_steps
+from slipmj.engine.compliant_shaft import run_steps_elastic
+from slipmj.engine.compliant_state import CompliantState
 from slipmj.engine.plant import CREEP_TOLERANCE
 from slipmj.engine.redo import solve_contact
 from slipmj.engine.structure import contact_jacobian, quiet_mujoco_log
 from slipmj.engine.visual_side import VisualSide
 from slipmj.errors import InputError, SimulationDiverged
-from slipmj.mjcf.compliance import CompliantRigModel, compile_compliant_rig, spin_inertias
+from slipmj.mjcf.compliance import (
+    CompliantRigModel,
+    compile_compliant_rig,
+    node_contact_jacobian,
+    node_inertias,
+    spin_inertias,
+)
 from slipmj.mjcf.inertia import RigInertias
 from slipmj.mjcf.model import preload_equilibrium
 from slipmj.motor import MOTOR_MODES, motor_envelope
 from slipmj.params import N_AXLES, RigParameters
+from slipmj.plant import Sampler
 
 EXTRA_FIELDS = (("coupling_torque", 4),)
 """Snapshot fields after slipmj.plant.SNAPSHOT_FIELDS: coupling torque S [N m] on each disc."""
@@ -58,10 +66,11 @@ def needs_compliant_plant(params: RigParameters, motor: str) -> bool:
         or motor == "induction"
         or preload_settings(params).active
         or shaft_friction(params) is not None
+        or shaft_torsion(params) == "elastic"
     )
 
 
-class CompliantRigPlant(VisualSide):
+class CompliantRigPlant(CompliantState, VisualSide):
     """The rig with separate rotors and couplings; see the module docstring."""
 
     extra_fields = EXTRA_FIELDS
@@ -93,20 +102,53 @@ class CompliantRigPlant(VisualSide):
         d = mujoco.MjData(self.model)
         mujoco.mj_resetDataKeyframe(self.model, d, rig.home_key)
         mujoco.mj_forward(self.model, d)
-        jc = contact_jacobian(self.model, d, rig)
+        # the large discs: one rail dof (rigid shaft) or one node per disc (elastic shaft)
+        self.elastic = bool(crig.rail_dofs)
+        rail_dofs = list(crig.rail_dofs) if self.elastic else [rig.rail_dof] * N_AXLES
+        self.rail_dof_axle = rail_dofs
+        self.rail_qpos_axle = list(crig.rail_qpos) if self.elastic else [rig.rail_qpos] * N_AXLES
+        jc = (
+            node_contact_jacobian(crig, d) if self.elastic else contact_jacobian(self.model, d, rig)
+        )
         self.r = [float(jc[i, rig.wheel_dofs[i]]) for i in range(N_AXLES)]
-        self.big_r = [float(-jc[i, rig.rail_dof]) for i in range(N_AXLES)]
-        others = set(range(self.model.nv)) - {rig.rail_dof, *rig.wheel_dofs}
+        self.big_r = [float(-jc[i, rail_dofs[i]]) for i in range(N_AXLES)]
+        others = set(range(self.model.nv)) - {*rail_dofs, *rig.wheel_dofs}
         if np.abs(jc[:, sorted(others)]).max() > 1e-12:
             raise RuntimeError("slip Jacobian has terms beyond the wheel and rail dofs")
-        j_rot, j_disc, j_rail = spin_inertias(crig)
+        self._j_rot, self._j_disc, j_rail = spin_inertias(crig)
         damp = self.model.dof_damping
         self.b_rot = [float(damp[j]) for j in crig.rotor_dofs]
         self.b_w = [float(damp[j]) for j in rig.wheel_dofs]
         self.b_rail = float(damp[rig.rail_dof])
+        self.shaft = None
+        if self.elastic:
+            self._j_nodes = [float(x) for x in node_inertias(crig)]
+            self.b_nodes = [float(damp[j]) for j in crig.rail_dofs]
+            self.shaft = shaft_settings(params, self._j_nodes)
+        self._j_rail = j_rail
+        self._set_step(h)
+        self.inertias = RigInertias(
+            wheel=tuple(float(self._j_rot[i] + self._j_disc[i]) for i in range(N_AXLES)),
+            rail=j_rail,
+        )
+        self._setup_preload()
+        self.shaft_friction = shaft_friction(params)  # None: the paper's viscous c only
+        self._ke = np.zeros(self.model.nv)
+        self._cmd = [0.0] * N_AXLES
+        self.command = (0.0,) * N_AXLES
+        self.reset([0.0] * N_AXLES, 0.0)
+
+    def _set_step(self, h: float) -> None:
+        """The step's constants for a step ``h`` [s] (the model's own, or a finer one for
+        :meth:`modes`): implicit damping in the effective inertias, the eliminated couplings."""
+        self.dt = h
+        self.model.opt.timestep = h
+        j_rot, j_disc = self._j_rot, self._j_disc
         self.m_rot = [float(j_rot[i]) + h * self.b_rot[i] for i in range(N_AXLES)]
         self.m_w = [float(j_disc[i]) + h * self.b_w[i] for i in range(N_AXLES)]
-        self.m_rail = j_rail + h * self.b_rail
+        self.m_rail = self._j_rail + h * self.b_rail
+        if self.elastic:
+            self.m_nodes = [j + h * b for j, b in zip(self._j_nodes, self.b_nodes, strict=True)]
         # the eliminated coupling per axle, S1 = A phi + B (Delta + h (g_r - g_w)) + K F1,
         # and the disc's slip compliance h r (r - K) / m_w (module docstring)
         self.coef_a, self.coef_b, self.coef_k, self.coef_ae = [], [], [], []
@@ -122,14 +164,6 @@ class CompliantRigPlant(VisualSide):
             self.coef_b.append(b_)
             self.coef_k.append(k_)
             self.coef_ae.append(h * self.r[i] * (self.r[i] - k_) / self.m_w[i])
-        self.inertias = RigInertias(
-            wheel=tuple(float(j_rot[i] + j_disc[i]) for i in range(N_AXLES)), rail=j_rail
-        )
-        self._setup_preload()
-        self.shaft_friction = shaft_friction(params)  # None: the paper's viscous c only
-        self._ke = np.zeros(self.model.nv)
-        self._cmd = [0.0] * N_AXLES
-        self.reset([0.0] * N_AXLES, 0.0)
 
     def _setup_preload(self) -> None:
         """Position-set screws and runout (slipmj.drivetrain.preload): a per-step hook."""
@@ -149,14 +183,27 @@ class CompliantRigPlant(VisualSide):
         self.constraint_stiffness = [
             0.01 * rig.preload[i] / (moved[i] - self._home[i]) for i in range(N_AXLES)
         ]
+        # position mode: the constraint's own compliance N/k_c swapped for Hertz's delta(N)
+        # (slipmj.drivetrain.preload), relative to the preloaded home
+        self._approach = None
+        if pre.screw_stiffness is not None:
+            self._approach = [approach_function(self.params, i) for i in range(N_AXLES)]
+            self._approach0 = [
+                self._approach[i](rig.preload[i]) - rig.preload[i] / self.constraint_stiffness[i]
+                for i in range(N_AXLES)
+            ]
         self.pre_step = self._pre_step
 
     def _pre_step(self) -> None:
         m, d, rig, pre = self.model, self.data, self.rig, self.preload
         q = d.qpos
-        o5 = float(q[rig.rail_qpos])
+        loads = d.sensordata
         for i in range(N_AXLES):
-            u = pre.runout(i, float(q[rig.wheel_qpos[i]]), o5)
+            u = pre.runout(i, float(q[rig.wheel_qpos[i]]), float(q[self.rail_qpos_axle[i]]))
+            if self._approach is not None:  # the last step's load: explicit, gain < 1
+                n = float(loads[rig.normal_force_adr[i]])
+                shift = self._approach[i](n) - n / self.constraint_stiffness[i]
+                u -= shift - self._approach0[i]
             m.tendon_range[self._tendon_ids[i], 0] = self._rest[i] + u
             if pre.screw_stiffness is not None:
                 x = float(q[rig.carriage_qpos[i]])
@@ -171,14 +218,15 @@ class CompliantRigPlant(VisualSide):
         for i in range(N_AXLES):
             d.qvel[rig.wheel_dofs[i]] = float(omega_wheel[i])
             d.qvel[self.crig.rotor_dofs[i]] = float(omega_wheel[i])
-        d.qvel[rig.rail_dof] = float(omega_rail)
+        for j in set(self.rail_dof_axle):
+            d.qvel[j] = float(omega_rail)
         d.qfrc_applied[:] = 0.0
         mujoco.mj_forward(m, d)
         self.steps = 0
         self.iterations = 0
         self.time = 0.0
         self.motor_work = self.creep_dissipation = self.bearing_dissipation = 0.0
-        self.coupling_dissipation = 0.0
+        self.coupling_dissipation = self.shaft_work = 0.0
         mot = self.induction
         self.motor_state = [mot.steady_torque(float(w)) if mot else 0.0 for w in omega_wheel]
         self.torque = list(self.motor_state)
@@ -200,47 +248,12 @@ class CompliantRigPlant(VisualSide):
         s = self.data.sensordata
         return tuple(float(s[a]) for a in self.rig.normal_force_adr)
 
-    def twists(self) -> list[float]:
-        """phi_i = theta_rotor - theta_disc [rad]."""
-        q = self.data.qpos
-        return [
-            float(q[self.crig.rotor_qpos[i]] - q[self.rig.wheel_qpos[i]]) for i in range(N_AXLES)
-        ]
-
-    def snapshot(self) -> tuple[float, ...]:
-        w_list, o5 = self.measured_speeds()
-        forces, slips, speeds = self._law_state
-        return (
-            self.time,
-            *w_list,
-            o5,
-            *(creepage(slips[i], speeds[i]) for i in range(N_AXLES)),
-            *forces,
-            *self.normal_loads(),
-            *self.torque,
-            *self.coupling_torque,
-        )
-
-    def kinetic_energy(self) -> float:
-        """1/2 qvel^T M qvel over every dof (rotors included) [J]."""
-        mujoco.mj_mulM(self.model, self.data, self._ke, self.data.qvel)
-        return 0.5 * float(self.data.qvel @ self._ke)
-
-    def spring_energy(self) -> float:
-        """1/2 sum k phi^2 of the compliant couplings [J]."""
-        return sum(
-            0.5 * k * p * p
-            for k, p in zip(self.stiffness, self.twists(), strict=True)
-            if k is not None
-        )
-
     def _evaluate_now(self):
         v = self.data.qvel
-        o5 = float(v[self.rig.rail_dof])
         loads = self.normal_loads()
         out = ([], [], [])
         for i in range(N_AXLES):
-            big_v = self.big_r[i] * o5
+            big_v = self.big_r[i] * float(v[self.rail_dof_axle[i]])
             w = self.r[i] * float(v[self.rig.wheel_dofs[i]]) - big_v
             out[0].append(self.law(w, big_v, loads[i], self.friction[i], self.contacts[i])[0])
             out[1].append(w)
@@ -248,11 +261,20 @@ class CompliantRigPlant(VisualSide):
         return out
 
     # -- stepping --------------------------------------------------------------------------------
-    def advance(self, torque: Sequence[float], n_steps: int) -> None:
-        """``n_steps`` steps of ``dt`` holding the commands [N m] (unused by 'induction');
-        the loop itself is slipmj.engine.compliant_loop.run_steps."""
+    def advance(
+        self,
+        torque: Sequence[float],
+        n_steps: int,
+        sampler: Sampler | None = None,
+        sample_every: int = 1,
+    ) -> None:
+        """``n_steps`` steps of ``dt`` from the commands [N m] (unused by 'induction'), with
+        the controller ``sampler`` called in the loop as RigPlant.advance does; the loop itself
+        is slipmj.engine.compliant_loop.run_steps."""
         self._cmd = [float(x) for x in torque]
-        run_steps(self, self._cmd, n_steps)
+        loop = run_steps_elastic if self.elastic else run_steps
+        loop(self, self._cmd, n_steps, sampler, sample_every)
+        self._cmd = list(self.command)
         self.steps += n_steps
         self.time = self.steps * self.dt
         if n_steps > 0:  # any MuJoCo warning diverges the run, as in RigPlant (issue 9 item 2)
@@ -303,47 +325,6 @@ class CompliantRigPlant(VisualSide):
             quantity=quantity,
         )
 
-    # -- linearisation -----------------------------------------------------------------------
-    def state_names(self) -> list[str]:
-        names = [f"twist_{i + 1}" for i in range(N_AXLES)]
-        if self.induction is not None:
-            names += [f"motor_torque_{i + 1}" for i in range(N_AXLES)]
-        names += [f"rotor_{i + 1}" for i in range(N_AXLES)]
-        names += [f"wheel_{i + 1}" for i in range(N_AXLES)]
-        return [*names, "rail"]
-
-    n_velocities = 2 * N_AXLES + 1
-    """The reduced state's last entries: rotor, disc and rail speeds [rad/s]."""
-
-    def reduced_state(self) -> np.ndarray:
-        """(twists [rad], motor torques [N m] if dynamic, rotor, disc, rail speeds [rad/s])."""
-        v = self.data.qvel
-        x = list(self.twists())
-        if self.induction is not None:
-            x += list(self.motor_state)
-        x += [float(v[j]) for j in self.crig.rotor_dofs]
-        x += [float(v[j]) for j in self.rig.wheel_dofs]
-        return np.array([*x, float(v[self.rig.rail_dof])])
-
-    def set_reduced_state(self, x: np.ndarray) -> None:
-        d, n = self.data, N_AXLES
-        k = 0
-        for i in range(n):
-            d.qpos[self.crig.rotor_qpos[i]] = d.qpos[self.rig.wheel_qpos[i]] + x[k]
-            k += 1
-        if self.induction is not None:
-            self.motor_state = [float(x[k + i]) for i in range(n)]
-            k += n
-        for j in [*self.crig.rotor_dofs, *self.rig.wheel_dofs, self.rig.rail_dof]:
-            d.qvel[j] = x[k]
-            k += 1
-        self._cache = None
-
-    def modes(self) -> list[Mode]:
-        """Oscillatory modes about the current state (commands held), least damped first
-        (:func:`slipmj.analysis.rig_modes.plant_modes`)."""
-        return plant_modes(self)
-
 
 def make_compliant_plant(
     params: RigParameters,
@@ -360,5 +341,10 @@ def make_compliant_plant(
         raise InputError("--dt", "dt", dt, "a step in (0, 0.02] s")
     law = SheLaw() if creep_law is None else resolve_creep_law(creep_law)
     quiet_mujoco_log()
-    crig = compile_compliant_rig(params, timestep=dt, motor_ctrllimited=(motor == "rated"))
+    crig = compile_compliant_rig(
+        params,
+        timestep=dt,
+        motor_ctrllimited=(motor == "rated"),
+        elastic_shaft=shaft_torsion(params) == "elastic",
+    )
     return CompliantRigPlant(crig, params, law, motor, tolerance=tolerance)

@@ -13,9 +13,13 @@ from __future__ import annotations
 
 import mujoco
 
+from slipmj.plant import SampleState
 
-def run_steps(plant, cmd, n_steps: int) -> None:  # noqa: C901, PLR0915 (one hot loop)
-    """Advance ``plant`` by ``n_steps`` holding ``cmd`` [N m]; updates its accumulators."""
+
+def run_steps(plant, cmd, n_steps: int, sampler=None, every: int = 1) -> None:  # noqa: C901, PLR0915
+    """Advance ``plant`` by ``n_steps`` from ``cmd`` [N m]; with a ``sampler`` the commands
+    become ``sampler(t, state)`` at every step whose index since the reset is a multiple of
+    ``every`` (except the call's first), as RigPlant.advance; updates its accumulators."""
     m, d, rig, crig = plant.model, plant.data, plant.rig, plant.crig
     law, h = plant.law, plant.dt
     step1, step2 = mujoco.mj_step1, mujoco.mj_step2
@@ -54,7 +58,10 @@ def run_steps(plant, cmd, n_steps: int) -> None:  # noqa: C901, PLR0915 (one hot
     G1 = G2 = G3 = G4 = S1 = S2 = S3 = S4 = E1 = E2 = E3 = E4 = 0.0
     fric = plant.shaft_friction
     pre = plant.pre_step  # screws and runout (None: force preload, round discs)
-    for _ in range(n_steps):
+    every = max(1, int(every))
+    next_sample = n_steps if sampler is None else every - plant.steps % every
+    k0 = plant.steps
+    for n in range(n_steps):
         if pre is not None:
             pre()
         step1(m, d)
@@ -66,6 +73,11 @@ def run_steps(plant, cmd, n_steps: int) -> None:  # noqa: C901, PLR0915 (one hot
         o2, u2, n2 = v[w2d], v[u2d], sv[s2]
         o3, u3, n3 = v[w3d], v[u3d], sv[s3]
         o4, u4, n4 = v[w4d], v[u4d], sv[s4]
+        if n == next_sample:  # a controller sample: encoder speeds, last delivered torques
+            next_sample += every
+            cm1, cm2, cm3, cm4 = sampler(
+                (k0 + n) * h, SampleState((o1, o2, o3, o4), o5, (t1, t2, t3, t4))
+            )
         w1 = r1 * o1 - q1 * o5
         w2 = r2 * o2 - q2 * o5
         w3 = r3 * o3 - q3 * o5
@@ -206,6 +218,7 @@ def run_steps(plant, cmd, n_steps: int) -> None:  # noqa: C901, PLR0915 (one hot
     plant.creep_dissipation += 0.5 * h * e_creep
     plant.bearing_dissipation += 0.5 * h * (e_bear + e_damp)
     plant.coupling_dissipation += 0.5 * h * e_damp
+    plant.command = (cm1, cm2, cm3, cm4)
     if n_steps > 0:
         plant._cache = cache
         plant.motor_state = [t1, t2, t3, t4]

@@ -7,6 +7,7 @@ what is allowed.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Iterator
 from typing import Any
 
@@ -58,6 +59,8 @@ def parameter_values(p: RigParameters) -> Iterator[tuple[str, str, Provenance]]:
             value: Any = p.rail_inertia
         elif parts[0] == "axles":
             value = getattr(p.axles[int(parts[1]) - 1], parts[2])
+            if parts[2].endswith("_phase"):  # held in rad, listed in the file's degrees
+                value = math.degrees(value)
         else:
             value = p.raw[parts[0]][parts[1]]["value"]  # as written: the file's unit
         yield key, _text(value), prov

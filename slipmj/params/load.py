@@ -22,6 +22,7 @@ from pathlib import Path
 from typing import Any
 
 from slipmj.errors import InputError
+from slipmj.params.axle_keys import PER_AXLE_ALL, axle_field, legacy_runout
 from slipmj.params.cited import cited_entry
 from slipmj.params.derive import check_geometry, rail_inertia_from_weights, wheel_disc_inertia
 from slipmj.params.model import (
@@ -37,7 +38,16 @@ from slipmj.params.model import (
     Shaft,
     Wheel,
 )
-from slipmj.params.schema import AXLE_KEYS, META_KEYS, N_AXLES, SECTIONS, Field
+from slipmj.params.schema import (
+    AXLE_COMMON_OPTIONAL,
+    AXLE_KEYS,
+    AXLE_ONLY,
+    META_KEYS,
+    N_AXLES,
+    RIGID,
+    SECTIONS,
+    Field,
+)
 
 _SETS_PACKAGE = "slipmj.params.sets"
 
@@ -132,13 +142,11 @@ def apply_overrides(
                 _axle_number(parts[1], where, key)
             except InputError:
                 raise InputError(where, key, value, f"axles.<1-{N_AXLES}>.<key>") from None
-            if parts[2] not in AXLE_KEYS:
-                raise InputError(
-                    where, key, value, "a per-axle key: " + ", ".join(sorted(AXLE_KEYS))
-                )
-            sec, name = AXLE_KEYS[parts[2]]
+            if parts[2] not in PER_AXLE_ALL:
+                raise InputError(where, key, value, "a per-axle key: " + ", ".join(PER_AXLE_ALL))
             table = out.setdefault("axles", {}).setdefault(parts[1], {})
-            table[parts[2]] = {"value": value, "unit": SECTIONS[sec][name].unit, "source": source}
+            unit = axle_field(parts[2]).unit
+            table[parts[2]] = {"value": value, "unit": unit, "source": source}
         else:
             allowed = ", ".join(f"{s}.<key>" for s in SECTIONS) + ", axles.<1-4>.<key>"
             raise InputError(where, key, value, f"a parameter key of the form {allowed}")
@@ -163,12 +171,14 @@ def _number(x: Any, where: str, key: str, spec: Field) -> float:
     # bool is an int in Python: reject it explicitly, it is never a physical value.
     if isinstance(x, bool) or not isinstance(x, (int, float)):
         kind = "an integer" if spec.integer else "a number"
-        raise InputError(where, key, x, f"{kind} ({spec.check.text}) [{spec.unit}]")
+        words = "".join(f' or "{w}"' for w in spec.words)
+        raise InputError(where, key, x, f"{kind} ({spec.check.text}) [{spec.unit}]{words}")
     if spec.integer and (not float(x).is_integer()):
         raise InputError(where, key, x, f"an integer ({spec.check.text})")
     v = float(x)
     if not spec.check.ok(v):
-        raise InputError(where, key, x, f"{spec.check.text} [{spec.unit}]")
+        words = "".join(f' or "{w}"' for w in spec.words)
+        raise InputError(where, key, x, f"{spec.check.text} [{spec.unit}]{words}")
     return v
 
 
@@ -176,6 +186,13 @@ def _entry(
     table: Mapping[str, Any], name: str, spec: Field, where: str, key: str
 ) -> tuple[Any, Provenance]:
     raw, prov = cited_entry(table[name], spec.unit, where, key)
+    if spec.words and isinstance(raw, str):
+        if raw not in spec.words:
+            words = " or ".join(f'"{w}"' for w in spec.words)
+            raise InputError(
+                where, f"{key}.value", raw, f"{spec.check.text} [{spec.unit}] or {words}"
+            )
+        return raw, prov
     if spec.choices is not None:
         if raw not in spec.choices:
             raise InputError(where, f"{key}.value", raw, "one of " + ", ".join(spec.choices))
@@ -269,18 +286,15 @@ def _parse(data: Mapping[str, Any], *, where: str, path: Path | None) -> RigPara
             raise InputError(where, f"axles.{label}", table, "a table of per-axle values")
         per_axle[n] = {}
         for name in table:
-            if name not in AXLE_KEYS:
+            if name not in PER_AXLE_ALL:
                 raise InputError(
                     where,
                     f"axles.{label}.{name}",
                     table[name],
-                    "a per-axle key: " + ", ".join(sorted(AXLE_KEYS)),
+                    "a per-axle key: " + ", ".join(PER_AXLE_ALL),
                 )
-            sec, common = AXLE_KEYS[name]
             key = f"axles.{n}.{name}"
-            per_axle[n][name], provenance[key] = _entry(
-                table, name, SECTIONS[sec][common], where, key
-            )
+            per_axle[n][name], provenance[key] = _entry(table, name, axle_field(name), where, key)
 
     return _build(meta, values, per_axle, provenance, data, path)
 
@@ -296,13 +310,26 @@ def _build(meta, v, per_axle, provenance, data, path) -> RigParameters:
     screw = PowerScrew(**v["power_screw"])
     layout = Layout(wheel_azimuth=tuple(math.radians(a) for a in v["layout"]["wheel_azimuth"]))
 
+    legacy = legacy_runout(v["runout"], provenance, path)
+    coupling = v["coupling"]
     axles = []
     for i in range(1, N_AXLES + 1):
         over = per_axle.get(i, {})
         r = over.get("wheel_radius", wheel.radius)
-        for name, (sec, common) in AXLE_KEYS.items():
-            if name not in over:
+        for name, (sec, common) in {**AXLE_KEYS, **AXLE_COMMON_OPTIONAL}.items():
+            if name not in over and f"{sec}.{common}" in provenance:
                 provenance[f"axles.{i}.{name}"] = provenance[f"{sec}.{common}"]
+        runout = {}
+        for name in AXLE_ONLY:
+            if name in over:
+                runout[name] = over[name]
+            else:
+                runout[name], prov = legacy[name][i - 1]
+                if prov is not None:
+                    provenance[f"axles.{i}.{name}"] = prov
+            if name.endswith("_phase"):
+                runout[name] = math.radians(runout[name])
+        k_c = over.get("coupling_stiffness", coupling["stiffness"])
         if wheel.inertia is not None:
             j_w = wheel.inertia
             provenance[f"axles.{i}.wheel_inertia"] = provenance["wheel.inertia"]
@@ -323,6 +350,9 @@ def _build(meta, v, per_axle, provenance, data, path) -> RigParameters:
                 wheel_inertia=j_w,
                 shaft_position=shaft.disc_positions[i - 1],
                 wheel_azimuth=layout.wheel_azimuth[i - 1],
+                coupling_stiffness=None if k_c in (None, RIGID) else float(k_c),
+                coupling_damping=over.get("coupling_damping", coupling["damping"]),
+                **runout,
             )
         )
 

@@ -69,6 +69,8 @@ class Shaft:
     damping: float  # [N m s/rad]
     disc_positions: tuple[float, ...]  # [m] from the body's left end
     inertia: float | None  # [kg m^2] J_eq override, None = derived
+    torsion: str | None = None  # 'rigid' (None: absent) or 'elastic'
+    loss_factor: float | None = None  # [1] material loss factor of the elastic shaft
 
 
 @dataclass(frozen=True)
@@ -136,6 +138,12 @@ class Axle:
     wheel_inertia: float  # [kg m^2] J_w_i (disc + rotor)
     shaft_position: float  # [m] large-disc centre along the shaft body
     wheel_azimuth: float  # [rad]
+    coupling_stiffness: float | None = None  # [N m/rad]; None = rigid coupling
+    coupling_damping: float | None = None  # [N m s/rad]; None = from psi, or 0
+    wheel_runout: float = 0.0  # [m] small-disc eccentricity
+    wheel_runout_phase: float = 0.0  # [rad] (file holds degrees)
+    rail_runout: float = 0.0  # [m] large-disc eccentricity
+    rail_runout_phase: float = 0.0  # [rad] (file holds degrees)
 
 
 @dataclass(frozen=True)

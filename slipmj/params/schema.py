@@ -40,6 +40,13 @@ FRACTION = Check(0.0, 1.0, False, False, "a number in [0, 1]")
 
 LINE_CONTACT_CREEP = ("elliptical-limit", "carter")
 """contact.line_contact_creep: the first is the default when the key is absent."""
+SHAFT_TORSION = ("rigid", "elastic")
+"""shaft.torsion: the large discs on one rigid body (the paper's), or on an elastic shaft."""
+SCREW_MODES = ("force", "position")
+"""screw.mode: constant preload force (the paper's), or the screw's travel set by the hand
+wheel (the load follows the series stiffness chain)."""
+RIGID = "rigid"
+"""The word a coupling stiffness may be instead of a number: no coupling compliance."""
 
 
 def within(low: float, high: float, why: str, *, low_open: bool = True) -> Check:
@@ -92,6 +99,8 @@ class Field:
     doc: str = ""
     choices: tuple[str, ...] | None = None
     """For a text-valued key: the allowed values (``check`` is then unused)."""
+    words: tuple[str, ...] = ()
+    """For a numeric key: words also allowed instead of a number (e.g. ``"rigid"``)."""
 
 
 SECTIONS: dict[str, dict[str, Field]] = {
@@ -144,6 +153,19 @@ SECTIONS: dict[str, dict[str, Field]] = {
             required=False,
             doc="J_eq override; absent = four discs and shaft from their weights",
         ),
+        "torsion": Field(
+            "-",
+            FINITE,
+            required=False,
+            choices=SHAFT_TORSION,
+            doc="the shaft between the large discs: rigid (one body) or elastic (G J / L)",
+        ),
+        "loss_factor": Field(
+            "1",
+            within(0.0, 0.5, "a metal's material loss factor: 0 to 0.5", low_open=False),
+            required=False,
+            doc="material loss factor eta of the elastic shaft",
+        ),
     },
     "contact": {
         "friction": Field("1", FRICTION, doc="adhesion coefficient mu (per axle override)"),
@@ -184,21 +206,38 @@ SECTIONS: dict[str, dict[str, Field]] = {
     },
     "coupling": {  # optional section (slipmj.drivetrain.coupling): absent = rigid coupling
         "stiffness": Field(
-            "N*m/rad", POSITIVE, required=False, doc="motor-to-disc coupling torsional stiffness"
+            "N*m/rad",
+            POSITIVE,
+            required=False,
+            words=(RIGID,),
+            doc='motor-to-disc coupling torsional stiffness, or "rigid"',
         ),
         "damping": Field(
             "N*m*s/rad", NONNEGATIVE, required=False, doc="motor-to-disc coupling damping"
         ),
+        "relative_damping": Field(
+            "1",
+            within(0.0, 10.0, "an elastomer's relative damping psi: 0 to 10", low_open=False),
+            required=False,
+            doc="catalogue psi; gives the damping at the coupling mode when damping is absent",
+        ),
     },
     "screw": {  # optional (slipmj.drivetrain.preload): absent = force-set preload (today)
+        "mode": Field(
+            "-",
+            FINITE,
+            required=False,
+            choices=SCREW_MODES,
+            doc="force (constant preload) or position (travel set; the load follows the chain)",
+        ),
         "stiffness": Field(
             "N/m",
             POSITIVE,
             required=False,
-            doc="screw, nut, carriage, frame series stiffness; present = position-set preload",
+            doc="screw, nut, carriage, frame series stiffness (position mode)",
         ),
     },
-    "runout": {  # optional (slipmj.drivetrain.preload): absent = round discs
+    "runout": {  # optional, superseded by axles.N.*_runout (read with a FutureWarning)
         "wheel": Field(
             "m", NONNEGATIVE, length=N_AXLES, required=False, doc="small-disc eccentricity"
         ),
@@ -236,5 +275,27 @@ AXLE_KEYS: dict[str, tuple[str, str]] = {
     "normal_load": ("contact", "normal_load"),
 }
 """Keys an ``[axles.N]`` table may override, and the common key each defaults to."""
+
+AXLE_COMMON_OPTIONAL: dict[str, tuple[str, str]] = {
+    "coupling_stiffness": ("coupling", "stiffness"),
+    "coupling_damping": ("coupling", "damping"),
+}
+"""Per-axle overrides of optional common keys (absent common key: rigid / derived)."""
+
+AXLE_ONLY: dict[str, Field] = {
+    "wheel_runout": Field(
+        "m",
+        within(0.0, 1e-2, "an eccentricity up to 10 mm", low_open=False),
+        doc="small-disc eccentricity e_w",
+    ),
+    "wheel_runout_phase": Field("deg", FINITE, doc="its phase at t = 0"),
+    "rail_runout": Field(
+        "m",
+        within(0.0, 1e-2, "an eccentricity up to 10 mm", low_open=False),
+        doc="large-disc eccentricity e_R",
+    ),
+    "rail_runout_phase": Field("deg", FINITE, doc="its phase at t = 0"),
+}
+"""Per-axle keys with no common value (0 when absent): the discs' runout."""
 
 META_KEYS = {"name": str, "title": str, "version": int, "references": list}
