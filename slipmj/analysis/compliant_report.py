@@ -2,6 +2,7 @@
 
     python -m slipmj.analysis.compliant_report            # drive-torsion figures + sweep
     python -m slipmj.analysis.compliant_report --paper    # + the paper's cases at 200 s (slow)
+    python -m slipmj.analysis.compliant_report --library  # + the adhesion drops (slow)
 
 Writes docs/figures/compliant-*.png and prints the markdown tables the page quotes.
 """
@@ -20,7 +21,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from slipmj.api import configure  # noqa: E402
-from slipmj.drivetrain import catalogue_overrides  # noqa: E402
+from slipmj.drivetrain import ROTEX_19_92SHA, catalogue_overrides  # noqa: E402
 from slipmj.engine.compliant import make_compliant_plant  # noqa: E402
 from slipmj.params.load import parameter_set_path, parse_parameter_set, read_toml  # noqa: E402
 from slipmj.run.simulate import simulate  # noqa: E402
@@ -141,39 +142,118 @@ def figure_sweep(out: Path) -> list[str]:
     return [f"c* = {c_star:.5f}"] + [f"| {c:.5f} | {g:+.3f} |" for c, g in sim]
 
 
-def paper_cases(t_end: float = 200.0) -> list[str]:
-    """Rigid vs default compliance (ROTEX 19) on the paper's scenarios at ``t_end``."""
-    rows = []
-    for name in ("paper-no-control", "paper-case1", "paper-case2", "paper-case3"):
-        base = configure(name, t_end=t_end)
-        res = {}
-        for label, kw in (
-            ("rigid", {}),
-            ("compliant", {"overrides": catalogue_overrides(base.params)}),
-        ):
-            r = simulate(configure(name, t_end=t_end, **kw))
-            res[label] = (
-                np.asarray(r.series["omega_wheel"][-1]),
-                float(r.series["omega_rail"][-1]),
-            )
-        dw = np.max(np.abs(res["compliant"][0] / res["rigid"][0] - 1.0))
-        d5 = abs(res["compliant"][1] / res["rigid"][1] - 1.0)
-        rows.append(
-            f"| {name} | {res['rigid'][1]:.6f} | {res['compliant'][1]:.6f} | {d5:.1e} | {dw:.1e} |"
+PAPER = ("paper-no-control", "paper-case1", "paper-case2", "paper-case3")
+DROPS = ("drop-axle2", "drop-all", "leaf-patch")
+"""The scenarios the page compares: the paper's (shipped rigid; compliant = the set's
+catalogue coupling) and the adhesion drops (shipped compliant; rigid = "rigid")."""
+
+
+def rigid_and_compliant(name: str, t_end: float | None = None) -> dict:
+    """Both runs of ``name``: {"rigid": RunResult, "compliant": RunResult}."""
+    kw = {} if t_end is None else {"t_end": t_end}
+    stiff = {"coupling.stiffness": ROTEX_19_92SHA.stiffness}  # the set's own (no damping key)
+    if name in PAPER:
+        over = {"rigid": {}, "compliant": stiff}
+    else:
+        over = {"rigid": {"coupling.stiffness": "rigid"}, "compliant": {}}
+    out = {}
+    for label, o in over.items():
+        cfg = configure(
+            name, **kw, overrides={**configure(name, **kw).scenario.param_overrides, **o}
         )
-    return rows
+        out[label] = simulate(cfg, visual=False)
+    return out
+
+
+def compare(name: str, runs: dict) -> dict:
+    """Differences of the compliant run from the rigid one (the page's table columns)."""
+    a, b = runs["rigid"].series, runs["compliant"].series
+    wa, wb = np.asarray(a["omega_wheel"]), np.asarray(b["omega_wheel"])
+    n = min(len(wa), len(wb))
+    dw = np.abs(wb[:n] - wa[:n])
+    ua = runs["rigid"].summary.get("adhesion_utilization")
+    ub = runs["compliant"].summary.get("adhesion_utilization")
+    cpl = np.asarray(b.get("coupling_torque", np.zeros_like(wb)))
+    return {
+        "scenario": name,
+        "omega_rail_rigid": float(a["omega_rail"][-1]),
+        "omega_rail_compliant": float(b["omega_rail"][-1]),
+        "rel_omega_rail_end": float(abs(b["omega_rail"][-1] / a["omega_rail"][-1] - 1.0)),
+        "rel_omega_wheel_end": float(np.max(np.abs(wb[-1] / wa[-1] - 1.0))),
+        "max_abs_omega_wheel_diff": float(dw.max()),
+        "t_of_max_diff": float(np.asarray(a["t"])[int(np.argmax(dw.max(axis=1)))]),
+        "utilization_rigid": ua,
+        "utilization_compliant": ub,
+        "coupling_minus_motor_max": float(np.max(np.abs(cpl - np.asarray(b["torque"])))),
+        "wall_s": [runs["rigid"].summary["wall_time_s"], runs["compliant"].summary["wall_time_s"]],
+    }
+
+
+def figure_library(out: Path, runs: dict) -> None:
+    """Per adhesion-drop scenario: the worst axle's wheel speed on both rigs around the
+    event, their difference, and the compliant rig's coupling minus motor torque."""
+    fig, axes = plt.subplots(3, len(DROPS), figsize=(13, 8), squeeze=False)
+    for k, name in enumerate(DROPS):
+        a, b = runs[name]["rigid"].series, runs[name]["compliant"].series
+        t = np.asarray(a["t"])
+        wa, wb = np.asarray(a["omega_wheel"]), np.asarray(b["omega_wheel"])[: len(t)]
+        i = int(np.argmax(np.abs(wb - wa).max(axis=0)))
+        win = (t >= 29.5) & (t <= 32.0 if name == "leaf-patch" else t <= 36.0)
+        axes[0, k].plot(t[win], wa[win, i], label="rigid (10-state dynamics)", lw=1.2)
+        axes[0, k].plot(t[win], wb[win, i], "--", label="compliant rig (ROTEX 19)", lw=1.0)
+        axes[0, k].set_title(f"{name}: wheel {i + 1}", fontsize=9)
+        axes[0, k].set_ylabel("omega_wheel [rad/s]")
+        axes[1, k].plot(t[win], wb[win, i] - wa[win, i], color="C3", lw=0.8)
+        axes[1, k].set_ylabel("compliant - rigid [rad/s]")
+        cpl = np.asarray(b["coupling_torque"])[: len(t)] - np.asarray(b["torque"])[: len(t)]
+        axes[2, k].plot(t[win], cpl[win, i], color="C2", lw=0.6)
+        axes[2, k].set_ylabel("coupling - motor torque [N m]")
+        axes[2, k].set_xlabel("t [s]")
+    axes[0, 0].legend(fontsize=8)
+    fig.suptitle("Adhesion drops: rigid drive train vs the compliant rig's catalogue coupling")
+    fig.tight_layout()
+    fig.savefig(out / "compliant-library.png", dpi=100)
+    plt.close(fig)
+
+
+def table(rows: list[dict]) -> list[str]:
+    head = (
+        "| scenario | omega5 rigid [rad/s] | omega5 compliant | rel. diff omega5(end) | "
+        "max rel. diff omega_i(end) | max abs diff omega_i(t) [rad/s] (at t [s]) | "
+        "utilisation rigid / compliant |"
+    )
+    lines = [head, "|" + "---|" * 7]
+    for r in rows:
+        ua, ub = r["utilization_rigid"], r["utilization_compliant"]
+        util = "-" if ua is None or ub is None else f"{ua:.4f} / {ub:.4f}"
+        lines.append(
+            f"| {r['scenario']} | {r['omega_rail_rigid']:.6f} | {r['omega_rail_compliant']:.6f} "
+            f"| {r['rel_omega_rail_end']:.1e} | {r['rel_omega_wheel_end']:.1e} | "
+            f"{r['max_abs_omega_wheel_diff']:.3g} ({r['t_of_max_diff']:.2f}) | {util} |"
+        )
+    return lines
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--paper", action="store_true", help="also the paper's cases (slow)")
+    ap.add_argument("--library", action="store_true", help="also the adhesion drops (slow)")
+    ap.add_argument("--no-torsion", action="store_true", help="skip the drive-torsion figures")
     ap.add_argument("--out", default="docs/figures")
     args = ap.parse_args()
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    report = {"drive_torsion": figure_drive_torsion(out), "sweep": figure_sweep(out)}
-    if args.paper:
-        report["paper"] = paper_cases()
+    report = {}
+    if not args.no_torsion:
+        report = {"drive_torsion": figure_drive_torsion(out), "sweep": figure_sweep(out)}
+    names = (PAPER if args.paper else ()) + (DROPS if args.library else ())
+    runs = {n: rigid_and_compliant(n) for n in names}
+    rows = [compare(n, runs[n]) for n in names]
+    if args.library:
+        figure_library(out, runs)
+    if rows:
+        report["comparison"] = rows
+        report["table"] = table(rows)
     print(json.dumps(report, indent=1))
 
 

@@ -10,47 +10,48 @@ damper at circular frequency w, psi = 2 pi c w / k, so c = psi k / (2 pi w): the
 damping depends on the frequency where it is matched (:func:`damping_from_relative_damping`
 uses the coupling mode's own frequency).
 
-The parameter set's optional ``[coupling]`` section holds ``stiffness`` and ``damping``; an
-absent section (the shipped set, the paper's scenarios) is a rigid coupling: today's model.
+The parameter set's ``[coupling]`` section holds ``stiffness`` (or "rigid"), ``damping`` and
+``relative_damping`` psi, ``axles.N.coupling_stiffness`` / ``coupling_damping`` override them
+per axle. The shipped set's default is the catalogue coupling (KTR ROTEX 19); the paper's four
+scenarios set "rigid" (their drive train); an absent section is rigid too.
 """
 
 from __future__ import annotations
 
 import math
+import tomllib
 from dataclasses import dataclass
+from importlib import resources
 
 from slipmj.params import RigParameters
 
 
 @dataclass(frozen=True)
 class CatalogueCoupling:
-    """One catalogue coupling: stiffness [N m/rad], relative damping psi [1], rated torque
-    [N m], the bore range it fits [m], and where each number comes from."""
+    """One catalogue coupling: stiffness [N m/rad], relative damping psi [1], and where the
+    numbers come from."""
 
     name: str
     stiffness: float
     relative_damping: float
-    rated_torque: float
-    max_bore: float
     source: str
 
 
-ROTEX_19_92SHA = CatalogueCoupling(
-    name="KTR ROTEX size 19, 92 Sh-A T-PUR spider",
-    stiffness=1280.0,
-    relative_damping=0.80,
-    rated_torque=10.0,
-    max_bore=0.024,
-    source=(
-        "inferred: KTR ROTEX catalogue, 'Technical data of standard spiders' (size 19, 92 Sh-A:"
-        " T_KN = 10 N m, C_Tdyn = 1280 N m/rad, psi = 0.80) as remembered -- the search tool"
-        " found the catalogue (usermanual.wiki/Document/KTRRotexManual.652619161) but not the"
-        " table's text; psi's order is corroborated by Beckhoff AX2090-EC (ROTEX GS-type, 98 Sh"
-        " elastomer): psi 0.4-0.5 (infosys.beckhoff.com/content/1033/ax2090-ecxx_ma/"
-        "6283400075.html). Size 19 takes bores up to 24 mm: fits an IEC 80 frame's 19 mm shaft."
-    ),
-)
-"""The default flexible coupling for the compliant rig (a 0.75 kW IEC 80-frame motor)."""
+def _shipped_coupling() -> CatalogueCoupling:
+    """The shipped parameter set's ``[coupling]`` (its single source: molatefi2020.toml)."""
+    path = resources.files("slipmj.params.sets").joinpath("molatefi2020.toml")
+    table = tomllib.loads(path.read_text(encoding="utf-8"))["coupling"]
+    return CatalogueCoupling(
+        name="KTR ROTEX size 19, 92 Sh-A T-PUR spider",
+        stiffness=float(table["stiffness"]["value"]),
+        relative_damping=float(table["relative_damping"]["value"]),
+        source=table["stiffness"]["source"],
+    )
+
+
+ROTEX_19_92SHA = _shipped_coupling()
+"""The default flexible coupling of the rig (a 0.75 kW IEC 80-frame motor), as the shipped
+set states it: stiffness [N m/rad], psi [1] and their source (marked approximate there)."""
 
 
 def damping_from_relative_damping(stiffness: float, psi: float, omega: float) -> float:

@@ -14,7 +14,7 @@ from collections.abc import Iterable, Mapping
 import numpy as np
 
 from slipmj.plant import VisualRecord
-from slipmj.viz.plots import PLOT_GROUPS, controller_quantities
+from slipmj.viz.plots import COUPLING_GROUP, PLOT_GROUPS, controller_quantities
 from slipmj.viz.rig3d import camera
 from slipmj.viz.style import coincidence_note, steady_range
 
@@ -70,6 +70,8 @@ def default_blueprint(
     import rerun.blueprint as rrb
 
     ranges = plot_ranges(config, series)
+    series_keys = list(series_keys)
+    groups = PLOT_GROUPS + ((COUPLING_GROUP,) if "coupling_torque" in series_keys else ())
     plots = rrb.Grid(
         *[
             rrb.TimeSeriesView(
@@ -77,7 +79,7 @@ def default_blueprint(
                 name=view_title(group, title, series, ranges),
                 axis_y=rrb.ScalarAxis(range=ranges[group]) if group in ranges else None,
             )
-            for group, title in PLOT_GROUPS
+            for group, title in groups
         ],
         name="plots",
     )

@@ -13,6 +13,7 @@ live stream), so the two cannot differ. Entities (times on ``sim_time``)::
     plots/creep_force/axle_<i>/mu_n    adhesion limit mu_i N_i [N] (mu as the law uses it)
     plots/normal_load/axle_<i>         N_i [N]
     plots/torque/axle_<i>              delivered motor torque [N m]
+    plots/coupling_torque/axle_<i>     coupling torque S_i on disc i [N m] (compliant rig)
     plots/control/<name>/axle_<i>      controller telemetry (``control_<name>_<i>`` series)
 
 Axles keep apart by width as well as colour (:mod:`slipmj.viz.style`): coinciding curves
@@ -40,6 +41,8 @@ PLOT_GROUPS = (
     ("torque", "motor torque [N·m]"),
 )
 """(entity group under plots/, view title) of the default layout's plot grid."""
+COUPLING_GROUP = ("coupling_torque", "coupling torque S [N·m]")
+"""The grid's extra view when the run has the compliant rig's ``coupling_torque``."""
 
 
 @dataclass(frozen=True)
@@ -104,6 +107,18 @@ def plot_series(config, series_keys: Iterable[str]) -> list[PlotSeries]:
             ),
             PlotSeries(f"plots/torque/axle_{n}", f"T{n}", c, w, lambda s, i=i: s["torque"][:, i]),
         ]
+    series_keys = list(series_keys)
+    if "coupling_torque" in series_keys:  # the compliant rig (issue 12)
+        for i in range(len(config.params.axles)):
+            out.append(
+                PlotSeries(
+                    f"plots/coupling_torque/axle_{i + 1}",
+                    f"S{i + 1}",
+                    AXLE_RGBA[i],
+                    RERUN_WIDTHS[i],
+                    lambda s, i=i: s["coupling_torque"][:, i],
+                )
+            )
     for key, name, axle in controller_series(series_keys):
         color = AXLE_RGBA[(axle - 1) % 4] if axle else RAIL_RGBA
         width = RERUN_WIDTHS[(axle - 1) % 4] if axle else 1.5
