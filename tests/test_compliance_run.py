@@ -14,9 +14,11 @@ from slipmj.run.simulate import make_plant, simulate
 
 
 def test_plant_choice_follows_the_parameter_set():
-    """No [coupling] (the shipped set, the paper's scenarios): the rigid RigPlant, unchanged;
-    a coupling stiffness or the induction motor: the compliant plant."""
+    """The paper's scenarios ("rigid" coupling): the rigid RigPlant, unchanged; the shipped
+    set's catalogue coupling (the adhesion library), a coupling stiffness or the induction
+    motor: the compliant plant."""
     assert isinstance(make_plant(configure("paper-case1", t_end=0.01)), RigPlant)
+    assert isinstance(make_plant(configure("drop-axle2", t_end=0.01)), CompliantRigPlant)
     stiff = configure("paper-case1", t_end=0.01, overrides={"coupling.stiffness": 1280.0})
     assert isinstance(make_plant(stiff), CompliantRigPlant)
     assert isinstance(make_plant(configure("drive-torsion", t_end=0.01)), CompliantRigPlant)
@@ -36,6 +38,27 @@ def test_compliant_run_records_coupling_torque_and_modes():
     assert modes and {"frequency_hz", "damping_ratio", "shape"} <= set(modes[0])
     z = [m["damping_ratio"] for m in modes]
     assert z == sorted(z)
+
+
+def test_sampler_inside_the_loop_equals_sampling_between_calls():
+    """The controller seam: a sampler called by the compliant loop every 3 steps gives the
+    same trajectory, to the bit, as advancing 3 steps at a time and sampling in between
+    (what the run loop did before); the sampler sees the encoder speeds and delivered torque."""
+    from slipmj.plant import SampleState
+
+    def sampler(t, state: SampleState):
+        return [1.0 + 0.01 * state.omega_wheel[i] - 0.001 * state.torque[i] for i in range(4)]
+
+    plants = [make_plant(configure("drop-axle2", t_end=0.1)) for _ in range(2)]
+    for pl in plants:
+        pl.reset([90.0] * 4, 12.0)
+    plants[0].advance([3.0] * 4, 300, sampler, 3)
+    b, torque = plants[1], [3.0] * 4
+    for k in range(100):
+        b.advance(torque, 3)
+        om, o5 = b.measured_speeds()
+        torque = sampler(b.time, SampleState(om, o5, tuple(b.torque)))
+    assert plants[0].snapshot() == b.snapshot()
 
 
 def test_modes_command_prints_and_rejects_bad_input(capsys):

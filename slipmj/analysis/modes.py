@@ -90,13 +90,16 @@ def modes_of_step_map(
     shape_slice: slice | None = None,
     oscillatory_only: bool = True,
     min_frequency_hz: float = 1e-3,
+    max_fraction_of_nyquist: float = 0.8,
 ) -> list[Mode]:
     """Modes of the discrete map ``a`` stepped every ``dt`` [s], least damped first.
 
     ``names`` label the coordinates the shape reports (len = the slice's length);
     ``shape_slice`` picks them from the eigenvector (e.g. the velocities); with
     ``oscillatory_only`` only complex pairs with a frequency above ``min_frequency_hz`` are
-    returned, one per pair."""
+    returned, one per pair, below ``max_fraction_of_nyquist`` of 1/(2 dt): an eigenvalue near
+    the negative real axis is the step's own artefact (e.g. a stiff state the implicit solve
+    nearly forgets), not a vibration the sampled system can show."""
     lam, vec = np.linalg.eig(np.asarray(a, dtype=float))
     sl = shape_slice if shape_slice is not None else slice(0, len(names))
     out: list[Mode] = []
@@ -107,6 +110,8 @@ def modes_of_step_map(
         f = abs(s.imag) / (2.0 * math.pi)
         if oscillatory_only and (s.imag <= 0.0 or f < min_frequency_hz):
             continue  # one of each conjugate pair; real modes left out
+        if f > max_fraction_of_nyquist * 0.5 / dt:
+            continue  # at the step's Nyquist frequency: an artefact of the step
         wn = abs(s)
         zeta = -s.real / wn if wn > 0 else 0.0
         part = np.abs(vec[sl, k])
