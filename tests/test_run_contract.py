@@ -509,6 +509,11 @@ def test_old_layout_converts_to_the_shipped_new_one(tmp_path):
     assert new["solver"]["method"]["reference"] == "ros2-fixed-step"  # explicit now
     shipped = load_scenario("paper-case3")
     converted = parse_scenario(new, where="x")
+    # issue 12: the shipped paper files now also state the paper's rigid drive train (the set's
+    # default became the catalogue coupling); the old layout predates that key
+    over = dict(shipped.param_overrides)
+    assert over.pop("coupling.stiffness") == "rigid"
+    shipped = replace(shipped, param_overrides=over)
     assert replace(converted, name=shipped.name, description=shipped.description) == replace(
         shipped, source_file=None
     )
