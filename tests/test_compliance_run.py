@@ -54,7 +54,7 @@ def test_sampler_inside_the_loop_equals_sampling_between_calls():
         pl.reset([90.0] * 4, 12.0)
     plants[0].advance([3.0] * 4, 300, sampler, 3)
     b, torque = plants[1], [3.0] * 4
-    for k in range(100):
+    for _ in range(100):
         b.advance(torque, 3)
         om, o5 = b.measured_speeds()
         torque = sampler(b.time, SampleState(om, o5, tuple(b.torque)))

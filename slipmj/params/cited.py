@@ -61,6 +61,8 @@ def parameter_values(p: RigParameters) -> Iterator[tuple[str, str, Provenance]]:
             value = getattr(p.axles[int(parts[1]) - 1], parts[2])
             if parts[2].endswith("_phase"):  # held in rad, listed in the file's degrees
                 value = math.degrees(value)
+            elif parts[2] == "coupling_stiffness" and value is None:
+                value = "rigid"
         else:
             value = p.raw[parts[0]][parts[1]]["value"]  # as written: the file's unit
         yield key, _text(value), prov
