@@ -87,3 +87,20 @@ def test_default_coupling_keeps_the_paper_answer():
     w_r, w_c = rigid.series["omega_rail"][-1], comp.series["omega_rail"][-1]
     assert abs(w_c / w_r - 1.0) < 5e-3
     assert np.allclose(comp.series["omega_wheel"][-1], rigid.series["omega_wheel"][-1], rtol=5e-3)
+
+
+# 2 x 90 s closed-loop runs (~1-2 min): in CI's slow step
+@pytest.mark.slow
+def test_adhesion_drop_on_the_compliant_rig_stays_close_to_the_rigid_one():
+    """drop-axle2 (shipped compliant, the catalogue coupling) against the same scenario with
+    the rigid drive train, 90 s: final speeds within 1e-3 (measured 6e-5: the `fuzzy`
+    controller's observer sees the coupling's ringing, docs/compliant-rig.md), and the run's
+    series has the coupling torque."""
+    rigid = simulate(
+        configure("drop-axle2", overrides={"coupling.stiffness": "rigid"}), visual=False
+    )
+    comp = simulate(configure("drop-axle2"), visual=False)
+    assert "coupling_torque" in comp.series and "coupling_torque" not in rigid.series
+    w_r, w_c = rigid.series["omega_wheel"][-1], comp.series["omega_wheel"][-1]
+    assert np.allclose(w_c, w_r, rtol=1e-3)
+    assert comp.summary.status == "ok" and rigid.summary.status == "ok"

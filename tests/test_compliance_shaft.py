@@ -105,3 +105,23 @@ def test_bad_torsion_value_is_one_line():
 
     with pytest.raises(InputError, match="shaft.torsion.*rigid, elastic"):
         _params(**{"shaft.torsion": "soft"})
+
+
+def test_elastic_loop_samples_the_controller_like_the_rigid_one():
+    """The elastic loop's controller seam: sampled inside the loop every 2 steps equals
+    advancing 2 steps at a time with the sampler called in between, to the bit."""
+    from slipmj.plant import SampleState
+
+    def sampler(t, state: SampleState):
+        return [0.5 + 0.001 * state.omega_wheel[i] + 0.01 * state.omega_rail for i in range(4)]
+
+    a, b = _elastic(), _elastic()
+    for pl in (a, b):
+        pl.reset([20.0] * 4, 4.0)
+    a.advance([0.5] * 4, 200, sampler, 2)
+    torque = [0.5] * 4
+    for _ in range(100):
+        b.advance(torque, 2)
+        om, o5 = b.measured_speeds()
+        torque = sampler(b.time, SampleState(om, o5, tuple(b.torque)))
+    assert a.snapshot() == b.snapshot()
