@@ -84,6 +84,9 @@ class Plant(Protocol):
     def set_friction(self, axle: int, friction: float) -> None:
         """Change mu of one axle (1-based) from now on (a scenario event)."""
 
+    def set_law(self, axle: int, law) -> None:
+        """Change the creep law of one axle (1-based) from now on (a condition event)."""
+
 
 # -- optional: what a plant with 3D geometry offers for recordings -------------------------
 

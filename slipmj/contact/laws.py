@@ -279,16 +279,27 @@ def contact_arrays(contacts) -> ContactArrays:
 # the 0.075 slipmj shipped before)
 POLACH_DRY = PolachLaw(k_a=1.00, k_s=0.40, a_ratio=0.40, b_decay=0.60, mu0=0.55, name="polach-dry")
 POLACH_WET = PolachLaw(k_a=0.30, k_s=0.10, a_ratio=0.40, b_decay=0.20, mu0=0.30, name="polach-wet")
+# Low adhesion / leaf film: INFERRED, not a published fit (none was found for Polach's law on
+# leaf-contaminated rail). mu0 0.05: the top of the 'exceptionally low' band (< 0.05) that
+# leaf films give (D. Fulford, Review of low adhesion research, RSSB T354, 2004, as the
+# leaf-patch scenario cites it). Shape: the wet column's
+# A and B, with k_A and k_S halved again from wet (dry -> wet reduces them by 3.3x and 4x: a
+# thicker, softer interfacial layer lowers the initial slope further), so the law's initial
+# slope K (k_A + k_S) / 2 is 0.10 K, against 0.70 K dry and 0.20 K wet.
+POLACH_LEAF = PolachLaw(
+    k_a=0.15, k_s=0.05, a_ratio=0.40, b_decay=0.20, mu0=0.05, name="polach-leaf"
+)
 
 CREEP_LAWS: dict[str, CreepLaw] = {
     "she": SheLaw(),
     "polach": PolachLaw(),
     "polach-dry": POLACH_DRY,
     "polach-wet": POLACH_WET,
+    "polach-leaf": POLACH_LEAF,
 }
 """Shipped laws by name. 'polach' takes mu0 from each axle's friction with the dry shape
 parameters; 'polach-dry' and 'polach-wet' carry Polach's mu0 (0.55 and 0.30), which then
-replaces the axle's friction."""
+replaces the axle's friction; 'polach-leaf' (inferred, see above) carries 0.05."""
 
 
 def resolve_creep_law(spec: str | Callable, where: str = "--creep-law") -> CreepLaw:

@@ -88,7 +88,10 @@ class Measurements(NamedTuple):
     """One sample as the controller sees it. t, sample_period [s]; omega_wheel [rad/s] (4,
     encoder); omega_rail [rad/s] (encoder, or estimated from the wheels); torque_command
     [N m] (4, last command sent); torque_delivered [N m] (4, the drive's torque estimate);
-    torque_available [N m] (4, what the motor can give at its present speed: anti-windup)."""
+    torque_available [N m] (4, what the motor can give at its present speed: anti-windup);
+    torque_demand [N m] (4, the driver's demand in a braking scenario, <= 0; None in
+    traction: a controller written before it existed never sees it, see
+    :mod:`slipmj.control.braking`)."""
 
     t: float
     sample_period: float
@@ -97,6 +100,7 @@ class Measurements(NamedTuple):
     torque_command: tuple[float, float, float, float]
     torque_delivered: tuple[float, float, float, float]
     torque_available: tuple[float, float, float, float]
+    torque_demand: tuple[float, float, float, float] | None = None
 
 
 @dataclass(frozen=True)

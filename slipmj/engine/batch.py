@@ -57,6 +57,8 @@ def batch_key(config) -> tuple | None:
         return None
     if needs_compliant_plant(config.params, sc.motor):
         return None  # the compliant rig has more bodies than this loop steps
+    if sc.conditions or sc.demand is not None:
+        return None  # condition events and brake demands run on the per-simulation path
     if config.control.mode != "none" and config.control.controller != PAPER_FUZZY:
         return None  # only the paper's fuzzy controller has a vectorised form here
     return (

@@ -129,6 +129,15 @@ class RigPlant(VisualSide):
         self._cache = None
         self._law_state = self._evaluate_now()
 
+    def set_law(self, axle: int, law) -> None:
+        """Axle's (1-based) creep law from now on (a condition event, issue 11): the plant's
+        law becomes per axle (:func:`slipmj.contact.conditions.with_axle_law`)."""
+        from slipmj.contact.conditions import with_axle_law
+
+        self.law = with_axle_law(self.law, self.contacts, axle, law)
+        self._cache = None
+        self._law_state = self._evaluate_now()
+
     def measured_speeds(self) -> tuple[tuple[float, float, float, float], float]:
         v = self.data.qvel
         rig = self.rig

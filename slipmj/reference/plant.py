@@ -87,6 +87,14 @@ class ReferencePlant:
         self.model.friction[axle - 1] = float(friction)
         self._fs = self.model.forces(self.omega, self.omega5)
 
+    def set_law(self, axle: int, law) -> None:
+        """Axle's (1-based) creep law from now on (a condition event, issue 11)."""
+        from slipmj.contact.conditions import with_axle_law
+
+        m = self.model
+        m.law = with_axle_law(m.law, m.contacts, axle, law)
+        self._fs = m.forces(self.omega, self.omega5)
+
     def advance(self, torque: Sequence[float], n_steps: int, sampler=None, sample_every=1) -> None:
         """``n_steps`` steps; a ``sampler`` replaces the commands as the rig's does
         (slipmj.engine.RigPlant.advance: every ``sample_every`` steps since the reset, not at

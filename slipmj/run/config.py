@@ -14,6 +14,7 @@ from typing import Any
 from slipmj.contact import law_name, resolve_creep_law
 from slipmj.errors import InputError, SlipmjNote
 from slipmj.params import RigParameters, load_parameter_set, parse_parameter_set
+from slipmj.run.conditions import check_run_extras
 from slipmj.run.ranges import check_rig_limits, check_start_state
 from slipmj.scenarios import CONTROL_MODES, SELECTIONS, Scenario, load_scenario
 from slipmj.scenarios.layout import SOLVER_METHODS
@@ -203,6 +204,7 @@ def resolve_run(
                     "only with --model reference: the 3D rig takes its inertias from its meshes",
                 )
     law = _creep_law(sc, creep_law, where)
+    check_run_extras(sc, law, where)  # conditions need Polach; braking needs a braking controller
     sc = replace(sc, creep_law=law_name(law))
     sc = _with_solver(sc, solver)
     check_start_state(sc, rig, where)

@@ -41,17 +41,15 @@ from slipmj.contact import (
     slip_targets,
 )
 from slipmj.motor import rating_excess
+from slipmj.run.braking import braking_metrics
+from slipmj.run.conditions import run_law_timeline
 from slipmj.run.config import RunConfig
 from slipmj.scenarios import FrictionEvent
+from slipmj.scenarios.timeline import RAMP_STEP
 from slipmj.scenarios.timeline import friction_timeline as scenario_friction
 
 SLIDE_FACTOR = 2.0
 """Sliding threshold, in units of the axle's peak creepage."""
-
-
-RAMP_STEP = 0.02
-"""[s] a ramped friction event is applied as steps this far apart (the plant changes mu
-between steps only)."""
 
 
 def friction_steps(config: RunConfig) -> list[tuple[float, int, float]]:
@@ -78,18 +76,24 @@ def friction_timeline(config: RunConfig, t: np.ndarray) -> np.ndarray:
     return scenario_friction([a.friction for a in config.params.axles], steps, t)
 
 
+def _law_cases(config: RunConfig, t: np.ndarray, i: int, mu_t: np.ndarray):
+    """(rows, mu, law) of axle i (0-based): each friction and creep law in force together
+    (the law changes only with condition events, :mod:`slipmj.run.conditions`)."""
+    index, laws = run_law_timeline(config, t)
+    for li in np.unique(index[:, i]):
+        for mu in np.unique(mu_t[index[:, i] == li, i]):
+            yield (index[:, i] == li) & (mu_t[:, i] == mu), float(mu), laws[li]
+
+
 def sliding_thresholds(config: RunConfig, t: np.ndarray, omega_rail: np.ndarray) -> np.ndarray:
-    """SLIDE_FACTOR x the peak creepage at each sample (n, 4): at the friction then in force
-    and the rail speed then (interpolated on a log grid of speeds)."""
+    """SLIDE_FACTOR x the peak creepage at each sample (n, 4): at the friction and creep law
+    then in force and the rail speed then (interpolated on a log grid of speeds)."""
     mu_t = friction_timeline(config, t)
     out = np.empty_like(mu_t)
     for i, axle in enumerate(config.params.axles):
         speed = np.maximum(np.abs(axle.rail_radius * omega_rail), 0.01)
-        for mu in np.unique(mu_t[:, i]):
-            rows = mu_t[:, i] == mu
-            v, xi = peak_creepage_curve(
-                config.params, config.creep_law, i, float(mu), float(speed.max())
-            )
+        for rows, mu, law in _law_cases(config, t, i, mu_t):
+            v, xi = peak_creepage_curve(config.params, law, i, mu, float(speed.max()))
             out[rows, i] = SLIDE_FACTOR * np.interp(np.log(speed[rows]), np.log(v), xi)
     return out
 
@@ -112,8 +116,11 @@ def summarize(
     xi = series["creepage"]
     force = series["creep_force"]
     load = series["normal_load"]
-    law = config.creep_law
-    mu = [effective_friction(law, float(x)) for x in friction_timeline(config, t)[-1]]
+    law_index, laws = run_law_timeline(config, t[-1:])
+    mu = [
+        effective_friction(laws[law_index[0, i]], float(x))
+        for i, x in enumerate(friction_timeline(config, t)[-1])
+    ]
     thresholds = sliding_thresholds(config, t, series["omega_rail"])
     sliding = np.abs(xi) > thresholds
 
@@ -216,6 +223,9 @@ def summarize(
             config.scenario.omega_rail,
         )
     summary["adhesion"] = adhesion_metrics(config, series, sliding)
+    braking = braking_metrics(config, series, inertias, friction_steps(config))
+    if braking is not None:  # a brake demand: stopping time, lock-ups, the best stop
+        summary["braking"] = braking
     return summary, events, derived
 
 
@@ -236,7 +246,6 @@ def available_force(config: RunConfig, t: np.ndarray, omega_rail: np.ndarray, lo
     peak mu N does not move)."""
     from slipmj.contact import contact_coefficients
 
-    law = config.creep_law
     coeffs = contact_coefficients(config.params)
     mu_t = friction_timeline(config, t)
     out = np.empty_like(mu_t)
@@ -244,9 +253,8 @@ def available_force(config: RunConfig, t: np.ndarray, omega_rail: np.ndarray, lo
         speed = np.maximum(np.abs(axle.rail_radius * omega_rail), 0.01)
         grid = np.geomspace(speed.min(), max(speed.max(), 1.001 * speed.min()), 12)
         n0 = float(np.median(load[:, i]))
-        for mu in np.unique(mu_t[:, i]):
-            rows = mu_t[:, i] == mu
-            peak = [_peak_force(law, float(v), n0, float(mu), coeffs[i]) for v in grid]
+        for rows, mu, law in _law_cases(config, t, i, mu_t):
+            peak = [_peak_force(law, float(v), n0, mu, coeffs[i]) for v in grid]
             f = np.interp(np.log(speed[rows]), np.log(grid), peak)
             out[rows, i] = f * load[rows, i] / n0  # the peak scales with N at fixed mu
     return out

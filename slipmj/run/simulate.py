@@ -21,6 +21,7 @@ from slipmj.motor import motor_envelope
 from slipmj.plant import SNAPSHOT_FIELDS, Plant, SampleState, VisualRecord
 from slipmj.reference import ReferenceModel, ReferencePlant
 from slipmj.run.checks import audit_energy, settle_summary
+from slipmj.run.conditions import plant_event_steps
 from slipmj.run.config import RunConfig
 from slipmj.run.metrics import friction_steps, summarize
 from slipmj.run.result import Failure, RunResult
@@ -69,6 +70,10 @@ def make_run_controller(config: RunConfig):
     """The scenario's sampled controller (sensors + controller + actuator, called as
     ``sampler(t, PlantState)``), or None for open loop (torques held)."""
     ctl = config.control
+    if config.scenario.demand is not None:  # braking: wheel-slide protection (issue 11)
+        from slipmj.control.braking import make_braking_sampler
+
+        return make_braking_sampler(config)
     if ctl.mode == "none":
         return None
     from slipmj.control.sampler import PAPER_FUZZY, OracleSampler, make_sampler
@@ -209,7 +214,8 @@ def _step_loop(
     n_total = config.n_steps
     rec_every = config.record_every
     ctl_every = config.control_every if sampler is not None else n_total + 1
-    event_steps = [(int(round(t / sc.dt)), (axle, mu)) for t, axle, mu in friction_steps(config)]
+    # friction and creep-law (condition) changes: (step, plant method, axle, value)
+    event_steps = plant_event_steps(config, friction_steps(config))
     fields = SNAPSHOT_FIELDS + tuple(getattr(plant, "extra_fields", ()))
     rows: list[tuple[float, ...]] = [plant.snapshot()]
     tele_rows: list[tuple[float, ...]] = []
@@ -243,8 +249,8 @@ def _step_loop(
     try:
         while k < n_total:
             while next_event < len(event_steps) and event_steps[next_event][0] <= k:
-                axle, mu = event_steps[next_event][1]
-                plant.set_friction(axle, mu)
+                _, setter, axle, value = event_steps[next_event]
+                getattr(plant, setter)(axle, value)
                 next_event += 1
             stop = min(n_total, (k // rec_every + 1) * rec_every)
             if sampler is not None and not in_loop:  # a plant without a sampler: stop per sample

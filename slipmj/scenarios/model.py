@@ -18,8 +18,16 @@ from typing import Any
 
 from slipmj.errors import InputError
 from slipmj.motor import MOTOR_MODES
-from slipmj.params import N_AXLES, read_toml
+from slipmj.params import read_toml
 from slipmj.params.load import shipped_names, shipped_or_path
+from slipmj.scenarios.events import (
+    ConditionEvent,
+    DemandProfile,
+    FrictionEvent,
+    events_to_dicts,
+    parse_demand,
+    parse_events,
+)
 from slipmj.scenarios.fields import choice as _choice
 from slipmj.scenarios.fields import number as _num
 from slipmj.scenarios.fields import only as _only
@@ -43,7 +51,7 @@ MODELS = ("rig", "reference")
 SHIPPED_CONTROLLERS = ("fuzzy", "pi", "peak-seeking", "paper-fuzzy", "none")
 """Controllers a scenario file may name (= slipmj.control.sampler.CONTROLLER_NAMES)."""
 _DATA = "slipmj.scenarios.data"
-SHIPPED_LAWS = ("she", "polach", "polach-dry", "polach-wet")
+SHIPPED_LAWS = ("she", "polach", "polach-dry", "polach-wet", "polach-leaf")
 """Creep laws a scenario file may name (slipmj.contact.CREEP_LAWS; tests check they agree).
 A file names data, never code: a user's law comes from the command line or the API."""
 
@@ -61,17 +69,6 @@ class ControlSettings:
     ``--controller`` also a user's class or ``module:Class`` (never from a scenario file)."""
     gains: dict[str, Any] = field(default_factory=dict)
     """The controller's, sensors' and actuator's keyword settings ([control.gains])."""
-
-
-@dataclass(frozen=True)
-class FrictionEvent:
-    """At time t [s], axle (1-based) gets friction mu [1]."""
-
-    t: float
-    axle: int
-    friction: float
-    ramp: float = 0.0
-    """[s] the change is linear over this time from t (0: a step)."""
 
 
 @dataclass(frozen=True)
@@ -100,6 +97,10 @@ class Scenario:
     """A full parameter set embedded in the file (run folders' inputs.toml); replaces params."""
     solver_method: dict[str, str] = field(default_factory=lambda: dict(DEFAULT_METHODS))
     """The integration method for each model type ([solver] method), always explicit."""
+    conditions: tuple[ConditionEvent, ...] = ()
+    """Rail-condition changes (the creep law's shape; Polach laws only), time order."""
+    demand: DemandProfile | None = None
+    """The driver's brake demand ([experiment.demand]); None: a traction scenario."""
     old_layout: bool = field(default=False, compare=False)
     """Read from the old layout: messages name its keys (:func:`key_name`)."""
 
@@ -120,12 +121,10 @@ class Scenario:
             "omega_rail": self.omega_rail,
             "torque": list(self.torque),
         }
-        if self.events:
-            experiment["events"] = [
-                {"t": e.t, "axle": e.axle, "friction": e.friction}
-                | ({"ramp": e.ramp} if e.ramp else {})
-                for e in self.events
-            ]
+        if self.events or self.conditions:
+            experiment["events"] = events_to_dicts(self.events, self.conditions)
+        if self.demand is not None:
+            experiment["demand"] = self.demand.to_dict()
         model: dict[str, Any] = {
             "type": self.model,
             "params": self.params,
@@ -245,7 +244,12 @@ def _parse(data: dict[str, Any], where: str, path: Path | None) -> Scenario:
     ctl = _table(data, "control", where)
     sol = _table(data, "solver", where)
     out = _table(data, "output", where)
-    _only(exp, {"t_end", "omega_wheel", "omega_rail", "torque", "events"}, where, "experiment")
+    _only(
+        exp,
+        {"t_end", "omega_wheel", "omega_rail", "torque", "events", "demand"},
+        where,
+        "experiment",
+    )
     _only(
         mod,
         {"type", "params", "creep_law", "motor", "inertias", "overrides", "parameter_set"},
@@ -324,7 +328,7 @@ def _parse(data: dict[str, Any], where: str, path: Path | None) -> Scenario:
         raise InputError(
             where, "model.overrides", overrides, 'a table of dotted keys, e.g. "contact.friction"'
         )
-    events = _events(exp, where)
+    events, conditions = parse_events(exp, where)
     return Scenario(
         name=name,
         description=description,
@@ -341,41 +345,10 @@ def _parse(data: dict[str, Any], where: str, path: Path | None) -> Scenario:
         control=control,
         param_overrides=dict(overrides),
         events=tuple(events),
+        conditions=tuple(conditions),
+        demand=parse_demand(exp, where),
         inertias=inertias,
         source_file=path,
         parameter_set=embedded,
         solver_method=_solver_method(sol, where),
     )
-
-
-def _events(exp: dict, where: str) -> list[FrictionEvent]:
-    """[[experiment.events]], sorted by time; a time past t_end is checked by the run (which
-    skips it with a note when t_end was shortened)."""
-    raw_events = exp.get("events", [])
-    if not isinstance(raw_events, list):
-        raise InputError(
-            where, "experiment.events", raw_events, "an array of tables [[experiment.events]]"
-        )
-    events = []
-    for k, ev in enumerate(raw_events):
-        p = f"experiment.events[{k}]"
-        if not isinstance(ev, dict):
-            raise InputError(where, p, ev, "a table with t, axle, friction")
-        _only(ev, {"t", "axle", "friction", "ramp"}, where, p)
-        t = _num(ev, "t", where, p, low=0.0, allowed="a finite time >= 0 [s]")
-        axle = ev.get("axle")
-        if isinstance(axle, bool) or not isinstance(axle, int) or not 1 <= axle <= N_AXLES:
-            raise InputError(where, f"{p}.axle", axle, f"an axle number 1..{N_AXLES}")
-        mu = _num(
-            ev,
-            "friction",
-            where,
-            p,
-            low=1e-12,
-            high=1.5,
-            allowed="a friction coefficient in (0, 1.5]",
-        )
-        ramp = _num(ev, "ramp", where, p, 0.0, low=0.0, allowed="a duration >= 0 [s]")
-        events.append(FrictionEvent(t=t, axle=axle, friction=mu, ramp=ramp))
-    events.sort(key=lambda e: e.t)
-    return events

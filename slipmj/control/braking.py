@@ -1,0 +1,150 @@
+"""Braking with wheel-slide protection (WSP): any traction controller, mirrored.
+
+A braking scenario gives the driver's torque demand D(t) <= 0 on every motor
+(``[experiment.demand]``, :class:`slipmj.scenarios.events.DemandProfile`). The rail is
+slowed only through the four contacts; a wheel braked harder than its adhesion allows
+slides and, with a torque source behind it, locks (and turns backwards). A wheel-slide
+protection gives each motor as much of the demand as the contact can carry.
+
+:class:`MirroredBrake` makes a *traction* controller (any of the protocol of
+:mod:`slipmj.control.traction`: the shipped ``fuzzy``, ``pi``, ``peak-seeking`` or a user's
+class) do that, unchanged: it shows the controller the mirror image of the braking wheel,
+a wheel driving as hard as the brake retards, and mirrors its command back. Per axle, with
+nominal radii r, R and inertia J (:class:`~slipmj.control.signals.RigInfo`):
+
+- wheel speed omega' = 2 (R/r) omega_5 - omega, so the slip r omega' - R omega_5 is the
+  braking slip with its sign turned (the rail speed stays as measured);
+- delivered torque T' = -T + 2 J (R/r) alpha_5, alpha_5 the measured rail acceleration
+  (filtered difference, :data:`RAIL_ACCEL_FILTER`): then the controller's disturbance
+  observer (T' - J d omega'/dt) / r gives the braking creep force with its sign turned. Without
+  the term it would be off by 2 J (R/r) alpha_5 / r (0.48 N m of 2 N m at mu 0.08 here);
+- command T_cmd' = -T_cmd; available torque A' = min(A, |D|): the demand is the envelope,
+  so a controller's own anti-windup keeps it from asking for more than the driver does;
+- ``torque_demand`` = |D| (4).
+
+Its command u' >= 0 comes back as -min(max(u', 0), |D|). ``none`` (:class:`OpenLoop`) has no
+loop to mirror: it passes the demand through (no protection: the baseline that locks). A
+user's controller that sets ``brakes = True`` is given the true signals with
+``torque_demand`` filled and its command clipped to [D, 0]. ``paper-fuzzy`` is traction-only
+(it reads true speeds and a slip target from the law; a run refuses it, slipmj.run.conditions).
+
+Below the demand's ``stop_speed`` of measured rail surface speed the rail counts as stopped
+and the brake is released for the rest of the run (a torque source cannot hold a
+standstill; the stopping time ends there).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+from slipmj.control.signals import Measurements, RigInfo
+from slipmj.control.traction import OpenLoop
+from slipmj.scenarios.events import DemandProfile
+
+RAIL_ACCEL_FILTER = 0.02
+"""[s] time constant of the low-pass on the measured rail acceleration (encoder-difference
+noise is ~(count / Ts) / Ts at 1 kHz; the rail's deceleration changes over ~0.1 s)."""
+
+
+MIN_BRAKING_SLIP = 2.0e-3
+"""[1] the smallest creepage a shipped controller aims at while braking: twice the encoders'
+creepage resolution (the M/T method's 1 us clock over a 1 ms sample resolves 1e-3 of the
+speed, hence 1e-3 of creepage, per sample). Below it the slip signal is noise: on SHE at
+mu = 0.08 the peak lies at 3.6e-4, where a target cannot be held; SHE transmits mu N at any
+larger creepage, Polach's peak lies at 0.65-2.8 % (9-0.5 m/s), above it."""
+
+BRAKING_GAINS: dict[str, dict[str, float]] = {
+    "fuzzy": {"min_slip_target": MIN_BRAKING_SLIP, "initial_slip_target": MIN_BRAKING_SLIP},
+    "peak-seeking": {"slip_target": MIN_BRAKING_SLIP},
+}
+"""Defaults the shipped controllers get in a braking scenario (a scenario's [control.gains]
+or --gain still win): their slip targets kept above :data:`MIN_BRAKING_SLIP`. ``pi``'s fixed
+2e-3 already is."""
+
+
+class BrakeDemand:
+    """D(t) [N m] from a :class:`DemandProfile`, latched to 0 once the measured rail surface
+    speed is below ``stop_speed``."""
+
+    def __init__(self, profile: DemandProfile, rail_radius: float) -> None:
+        self.profile = profile
+        self.rail_radius = float(rail_radius)
+        self.released = False
+
+    def __call__(self, t: float, omega_rail: float) -> float:
+        if self.released or self.rail_radius * omega_rail < self.profile.stop_speed:
+            self.released = self.released or t >= self.profile.start
+            return 0.0
+        return self.profile.at(t)
+
+
+class MirroredBrake:
+    """A traction controller as a wheel-slide protection (see the module docstring)."""
+
+    def __init__(self, inner, profile: DemandProfile) -> None:
+        self.inner = inner
+        self.profile = profile
+        self.passthrough = isinstance(inner, OpenLoop)
+        self.aware = bool(getattr(inner, "brakes", False))
+        self.telemetry_names = (*tuple(getattr(inner, "telemetry_names", ())), "torque_demand")
+
+    def reset(self, info: RigInfo, torque: Sequence[float]) -> None:
+        self.info = info
+        self.demand = BrakeDemand(self.profile, info.rail_radius[0])
+        self._d = 0.0
+        self._om5 = None
+        self._acc = 0.0
+        self._a = 1.0 - math.exp(-info.sample_period / RAIL_ACCEL_FILTER)
+        start = [float(x) for x in torque]
+        self.inner.reset(info, start if self.aware else [-x for x in start])
+
+    def update(self, m: Measurements) -> Sequence[float]:
+        info = self.info
+        d = self.demand(m.t, m.omega_rail)
+        self._d = d
+        om5 = m.omega_rail
+        if self._om5 is not None:
+            self._acc += self._a * ((om5 - self._om5) / m.sample_period - self._acc)
+        self._om5 = om5
+        if self.passthrough:
+            self.inner.update(m)
+            return [d] * 4
+        if self.aware:
+            out = self.inner.update(m._replace(torque_demand=(d,) * 4))
+            return [min(0.0, max(d, float(x))) for x in out]
+        mag = -d
+        acc = self._acc
+        om, tq, cmd, avail = [], [], [], []
+        for i in range(4):
+            k = info.rail_radius[i] / info.wheel_radius[i]
+            om.append(2.0 * k * om5 - m.omega_wheel[i])
+            tq.append(-m.torque_delivered[i] + 2.0 * info.wheel_inertia[i] * k * acc)
+            cmd.append(-m.torque_command[i])
+            avail.append(min(m.torque_available[i], mag))
+        mirrored = m._replace(
+            omega_wheel=tuple(om),
+            torque_command=tuple(cmd),
+            torque_delivered=tuple(tq),
+            torque_available=tuple(avail),
+            torque_demand=(mag,) * 4,
+        )
+        out = self.inner.update(mirrored)
+        return [-min(max(float(x), 0.0), mag) for x in out]
+
+    def telemetry(self) -> Sequence[float]:
+        return (*tuple(self.inner.telemetry()), self._d)
+
+
+def make_braking_sampler(config):
+    """The run's sampler for a scenario with a brake demand: the scenario's controller (with
+    its gains, or ``none`` under ``[control] mode = "none"``) inside :class:`MirroredBrake`,
+    behind the usual encoders and actuator (:func:`slipmj.control.sampler.make_sampler`)."""
+    from slipmj.control.sampler import build_controller, make_sampler, sensor_settings
+
+    ctl = config.control
+    _spec, _rise, _rail, gains = sensor_settings(ctl.gains)
+    if isinstance(ctl.controller, str):
+        gains = {**BRAKING_GAINS.get(ctl.controller, {}), **gains}
+    inner = OpenLoop() if ctl.mode == "none" else build_controller(ctl.controller, gains)
+    return make_sampler(config, controller=MirroredBrake(inner, config.scenario.demand))
