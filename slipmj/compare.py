@@ -44,6 +44,9 @@ COLUMNS = (
     "slip_energy",
     "torque_tv_mean",
     "wall_s",
+    "stopping_time",
+    "stopping_time_over_best",
+    "longest_lockup_max",
 )
 FIG_DT = 0.01  # [s] the overlay figures' sampling (the series are thinned to it)
 
@@ -92,6 +95,7 @@ def run_one(job: tuple) -> tuple[dict, dict]:
         "slip_energy": a["slip_energy"],
         "torque_tv_mean": float(np.mean(a["torque_total_variation_per_s"])),
         "wall_s": r.summary["wall_time_s"],
+        **_braking_row(r.summary.get("braking")),
     }
     s = r.series
     every = max(1, int(round(FIG_DT / cfg.scenario.record_dt)))
@@ -107,6 +111,42 @@ def run_one(job: tuple) -> tuple[dict, dict]:
         "axles": sorted({x for e in ev for x in e["axles"]}) or [1],
     }
     return row, fig
+
+
+def _braking_row(b: dict | None) -> dict:
+    """A braking run's stopping time [s], its ratio to the best achievable and the longest
+    lock-up [s] (slipmj.run.braking); empty for a traction run."""
+    if b is None:
+        return {}
+    return {
+        "stopping_time": b["stopping_time"],
+        "stopping_time_over_best": b["stopping_time_over_best"],
+        "longest_lockup_max": max(b["longest_lockup"]),
+    }
+
+
+def _braking_table(rows: list[dict]) -> list[str]:
+    """The braking runs' own table (stopping time, best achievable, lock-ups)."""
+    rows = [r for r in rows if "longest_lockup_max" in r]
+    if not rows:
+        return []
+    lines = [
+        "",
+        "Braking (wheel-slide protection): stopping time from the demand's start, its ratio to "
+        "the best achievable with the available adhesion (computed), longest lock-up.",
+        "",
+        "| scenario | controller | mechanism | stopping time [s] | / best | longest lock-up [s] |",
+        "|---|---|---|---|---|---|",
+    ]
+    for r in rows:
+        mech = r["mechanism"] + (f" ({r['selection']})" if r["selection"] else "")
+        vals = (r["stopping_time"], r["stopping_time_over_best"], r["longest_lockup_max"])
+        lines.append(
+            f"| {r['scenario']} | {r['controller']} | {mech} | "
+            + " | ".join(_fmt(v) for v in vals)
+            + " |"
+        )
+    return lines
 
 
 def _fmt(x) -> str:
@@ -153,6 +193,7 @@ def write_table(rows: list[dict], out: Path) -> None:
             + " | ".join(_fmt(v) for v in vals)
             + " |"
         )
+    lines += _braking_table(rows)
     (out / "comparison.md").write_text("\n".join(lines) + "\n")
 
 
@@ -217,11 +258,15 @@ def compare(
 ) -> list[dict]:
     """Run every (scenario, controller, mechanism) and write the table and figures."""
     out.mkdir(parents=True, exist_ok=True)
+    from slipmj.scenarios import load_scenario
+
+    braking = {sc for sc in scenarios if load_scenario(sc).demand is not None}
     todo = [
         (sc, c, m, sel, model, creep_law, t_end)
         for sc in scenarios
         for c in controllers
         for m, sel in mechanisms
+        if not (sc in braking and c == "paper-fuzzy")  # paper-fuzzy is traction-only
     ]
     rows: list[dict] = []
     figs: dict[str, list[tuple[str, dict]]] = {}

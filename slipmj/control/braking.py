@@ -55,7 +55,10 @@ mu = 0.08 the peak lies at 3.6e-4, where a target cannot be held; SHE transmits 
 larger creepage, Polach's peak lies at 0.65-2.8 % (9-0.5 m/s), above it."""
 
 BRAKING_GAINS: dict[str, dict[str, float]] = {
-    "fuzzy": {"min_slip_target": MIN_BRAKING_SLIP, "initial_slip_target": MIN_BRAKING_SLIP},
+    "fuzzy": {
+        "min_slip_target": MIN_BRAKING_SLIP,
+        "initial_slip_target": MIN_BRAKING_SLIP,
+    },
     "peak-seeking": {"slip_target": MIN_BRAKING_SLIP},
 }
 """Defaults the shipped controllers get in a braking scenario (a scenario's [control.gains]

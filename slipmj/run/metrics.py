@@ -23,7 +23,9 @@ Definitions (also in README.md):
   int F w dt [J], re-adhesion (last sliding sample after the event), and
   ``torque_within_limit_after``: the first time every changed axle's torque is within
   r F_peak; over the run: time sliding, slide starts, peak slip velocity per axle, slip
-  energy, torque total variation per second [N m/s] at the record rate.
+  energy, torque total variation per second [N m/s] at the record rate. In a braking
+  scenario (a brake demand) force and torque count in the braking direction (sign turned);
+  its own metrics are ``braking`` (:mod:`slipmj.run.braking`).
 """
 
 from __future__ import annotations
@@ -270,8 +272,10 @@ def adhesion_metrics(config: RunConfig, series: dict[str, np.ndarray], sliding) 
     torque total variation. Computed from the series alone (see README.md)."""
     p = config.params
     t = series["t"]
-    force = series["creep_force"]
-    torque = series["torque"]
+    # braking (a brake demand): the force and torque that count are the retarding ones
+    direction = -1.0 if getattr(config.scenario, "demand", None) is not None else 1.0
+    force = direction * series["creep_force"]
+    torque = direction * series["torque"]
     r = np.array([a.wheel_radius for a in p.axles])
     big_r = np.array([a.rail_radius for a in p.axles])
     slip = series["omega_wheel"] * r - series["omega_rail"][:, None] * big_r  # [m/s]

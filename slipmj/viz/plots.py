@@ -28,7 +28,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from slipmj.contact import effective_friction
-from slipmj.scenarios.timeline import friction_timeline
+from slipmj.scenarios.timeline import condition_steps, friction_timeline, law_timeline
 from slipmj.viz.rrutil import part, scalar_style, send_scalars
 from slipmj.viz.style import AXLE_RGBA, RAIL_RGBA, RERUN_WIDTHS
 
@@ -60,9 +60,16 @@ def friction_series(config, t: np.ndarray) -> np.ndarray:
     """mu_i(t) (n, 4) as the creep law uses it: the scenario's friction timeline (the one the
     metrics use), through the law's own mu0 where it has one (Polach's presets)."""
     mu = friction_timeline([a.friction for a in config.params.axles], config.scenario.events, t)
-    values, where = np.unique(mu, return_inverse=True)
-    used = np.asarray([effective_friction(config.creep_law, float(m)) for m in values])
-    return used[where].reshape(mu.shape)
+    conditions = getattr(config.scenario, "conditions", ())
+    steps = condition_steps(config.creep_law, conditions) if conditions else []
+    index, laws = law_timeline(config.creep_law, steps, t)  # the law in force (conditions)
+    out = np.empty_like(mu)
+    for li in np.unique(index):
+        rows = index == li
+        values, where = np.unique(mu[rows], return_inverse=True)
+        used = np.asarray([effective_friction(laws[li], float(m)) for m in values])
+        out[rows] = used[where.ravel()]
+    return out
 
 
 def plot_series(config, series_keys: Iterable[str]) -> list[PlotSeries]:
