@@ -22,8 +22,10 @@ nominal radii r, R and inertia J (:class:`~slipmj.control.signals.RigInfo`):
   so a controller's own anti-windup keeps it from asking for more than the driver does;
 - ``torque_demand`` = |D| (4).
 
-Its command u' >= 0 comes back as -min(max(u', 0), |D|). ``none`` (:class:`OpenLoop`) has no
-loop to mirror: it passes the demand through (no protection: the baseline that locks). A
+Its command u' >= 0 comes back as -min(max(u', 0), |D|), and no brake torque goes to a wheel
+whose measured speed is <= 0 (a drive does not motor a stopped wheel backwards). ``none``
+(:class:`OpenLoop`) has no loop to mirror: it passes the demand through (no protection: the
+baseline that locks). A
 user's controller that sets ``brakes = True`` is given the true signals with
 ``torque_demand`` filled and its command clipped to [D, 0]. ``paper-fuzzy`` is traction-only
 (it reads true speeds and a slip target from the law; a run refuses it, slipmj.run.conditions).
@@ -82,6 +84,13 @@ class BrakeDemand:
         return self.profile.at(t)
 
 
+def _no_reverse(command: list[float], omega_wheel: Sequence[float]) -> list[float]:
+    """No brake torque on a wheel that has stopped (measured speed <= 0): the drive would
+    otherwise motor it backwards; so an unprotected wheel locks (chattering about 0 at the
+    sample rate) instead of spinning up in reverse."""
+    return [0.0 if w <= 0.0 else x for x, w in zip(command, omega_wheel, strict=True)]
+
+
 class MirroredBrake:
     """A traction controller as a wheel-slide protection (see the module docstring)."""
 
@@ -112,10 +121,10 @@ class MirroredBrake:
         self._om5 = om5
         if self.passthrough:
             self.inner.update(m)
-            return [d] * 4
+            return _no_reverse([d] * 4, m.omega_wheel)
         if self.aware:
             out = self.inner.update(m._replace(torque_demand=(d,) * 4))
-            return [min(0.0, max(d, float(x))) for x in out]
+            return _no_reverse([min(0.0, max(d, float(x))) for x in out], m.omega_wheel)
         mag = -d
         acc = self._acc
         om, tq, cmd, avail = [], [], [], []
@@ -133,7 +142,7 @@ class MirroredBrake:
             torque_demand=(mag,) * 4,
         )
         out = self.inner.update(mirrored)
-        return [-min(max(float(x), 0.0), mag) for x in out]
+        return _no_reverse([-min(max(float(x), 0.0), mag) for x in out], m.omega_wheel)
 
     def telemetry(self) -> Sequence[float]:
         return (*tuple(self.inner.telemetry()), self._d)
