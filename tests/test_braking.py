@@ -230,3 +230,45 @@ def test_fuzzy_wsp_rig(law):
     assert r.summary["status"] == "ok"
     assert max(_lockups(r)) <= ACCEPT_LOCKUP
     assert _stop_time(r) <= ACCEPT_STOP_RATIO * r.summary["braking"]["best_stopping_time"]
+
+
+def test_comparison_reports_braking(tmp_path):
+    """slipmj compare-controllers puts the braking metrics in its CSV and a braking table in
+    its markdown, the same numbers as the run's summary; paper-fuzzy (traction-only) is
+    skipped for a braking scenario instead of failing the comparison."""
+    import csv
+
+    from slipmj.compare import compare
+
+    rows = compare(
+        ["braking-wsp"],
+        ["pi", "paper-fuzzy"],
+        [("axle", "least-slip")],
+        tmp_path,
+        jobs=1,
+        progress=False,
+    )
+    assert [r["controller"] for r in rows] == ["pi"]
+    _cfg, r = _run(controller="pi")
+    b = r.summary["braking"]
+    with open(tmp_path / "comparison.csv") as f:
+        row = next(csv.DictReader(f))
+    assert float(row["stopping_time"]) == pytest.approx(b["stopping_time"], rel=1e-12)
+    assert float(row["stopping_time_over_best"]) == pytest.approx(
+        b["stopping_time_over_best"], rel=1e-12
+    )
+    md = (tmp_path / "comparison.md").read_text()
+    assert "Braking (wheel-slide protection)" in md and "| braking-wsp | pi | axle |" in md
+
+
+def test_braking_and_conditions_stay_off_the_batch_path():
+    """The batched rig loop has neither a brake demand nor per-axle laws: such runs go the
+    per-simulation way (slipmj.engine.batch.batch_key None)."""
+    from slipmj.engine.batch import batch_key
+
+    for name in ("braking-wsp", "ramp-wet"):
+        cfg = resolve_run(
+            name, model="rig", controller="paper-fuzzy" if name == "ramp-wet" else "fuzzy"
+        )
+        assert batch_key(cfg) is None
+    assert batch_key(resolve_run("drop-axle2", model="rig", controller="paper-fuzzy")) is not None

@@ -283,3 +283,35 @@ def test_paper_fuzzy_is_traction_only(capsys, tmp_path):
     assert code == 2
     line = capsys.readouterr().err.strip().splitlines()
     assert len(line) == 1 and "control.controller" in line[0] and "traction-only" in line[0]
+
+
+def test_leaf_preset_is_softer_than_wet():
+    """The inferred leaf preset (slipmj/contact/laws.py): its slope at zero creepage is
+    K (k_A + k_S) / 2 (Polach 2005, eq. for small creepage) = 0.10 K, half the wet column's
+    0.20 K; checked on the law by a finite difference at creepage 1e-9 (linear there: 1e-6)."""
+    from slipmj.contact import CREEP_LAWS
+    from slipmj.params import load_parameter_set
+
+    p = load_parameter_set("molatefi2020")
+    c = contact_coefficients(p)[0]
+    n, v, h = c.reference_load, 3.6, 1e-9 * 3.6
+    slopes = {}
+    for name in ("polach-wet", "polach-leaf"):
+        slopes[name] = CREEP_LAWS[name](h, v, n, 0.3, c)[0] / (h / v)
+    assert slopes["polach-leaf"] == pytest.approx(0.10 * c.creep_coefficient, rel=1e-6)
+    assert slopes["polach-wet"] == pytest.approx(0.20 * c.creep_coefficient, rel=1e-6)
+    assert CREEP_LAWS["polach-leaf"].mu0 == 0.05
+
+
+@pytest.mark.slow
+def test_leaf_contamination_under_fuzzy_no_runaway():
+    """leaf-contamination on the reference model: no runaway on the leaf film (measured peak
+    slip 0.64 m/s, of which the start transient 1.8 m/s is outside the event windows; 1 m/s
+    is the margin), and 2 s after the film the available force is used to >= 0.95 (measured
+    0.968)."""
+    r = simulate(resolve_run("leaf-contamination", model="reference"), visual=False)
+    ev = r.summary["adhesion"]["events"]
+    assert r.summary["status"] == "ok"
+    assert max(e["peak_slip_velocity"] for e in ev) < 1.0
+    after = [e["utilisation_after_2s"] for e in ev if e.get("utilisation_after_2s") is not None]
+    assert after and min(after) >= 0.95
