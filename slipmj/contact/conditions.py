@@ -80,8 +80,8 @@ class AxleLaws:
     """One creep law per axle behind the one-law seam: called with axle i's contact object
     (the plant's ``contacts[i]``), it evaluates axle i's law. A law call through it costs
     1.2x a plain Polach call (measured under load: 4.1 -> 5.0 us), so a plant switches to it
-    only when a condition event asks (:func:`with_axle_law`), and back to the plain law when
-    every axle has the same one again.
+    only when a condition event asks (:func:`with_axle_law`), and back to a plain law when
+    every axle's law is equal again.
     """
 
     name = "per-axle"
@@ -106,6 +106,6 @@ def with_axle_law(current: Callable, contacts: Sequence[object], axle: int, law:
         raise ValueError("per-axle laws need one distinct contact object per axle")
     laws = list(current.laws) if isinstance(current, AxleLaws) else [current] * len(contacts)
     laws[axle - 1] = law
-    if all(x is laws[0] for x in laws):
+    if all(x is laws[0] or x == laws[0] for x in laws):
         return laws[0]
     return AxleLaws(laws, contacts)

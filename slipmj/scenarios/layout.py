@@ -10,10 +10,15 @@ A scenario splits, as PyBaMM splits model, parameters, experiment and solver, in
     omega_wheel = [90, 90, 90, 90]  # initial wheel speeds [rad/s]
     omega_rail = 12.0               # initial rail speed [rad/s]
     torque = [3, 3, 3, 3]           # demand [N m]: held (no control) or the controller's start
-    [[experiment.events]]           # friction changes during the run
+    [[experiment.events]]           # friction / rail-condition changes during the run
     t = 100.0                       # [s]
     axle = 4
-    friction = 0.15
+    friction = 0.15                 # and/or condition = "dry" | "wet" | "leaf" (Polach laws)
+    ramp = 0.0                      # [s] linear over this time (0: a step)
+    [experiment.demand]             # optional: the driver's brake demand (braking scenarios)
+    t = [0.0, 0.1, 0.4]             # [s]
+    torque = [0.0, 0.0, -4.0]       # [N m] <= 0, linear between the points, held after
+    stop_speed = 0.3                # [m/s] rail surface speed counted as stopped
 
     [model]                         # what is simulated
     type = "rig"                    # "rig" (MuJoCo 3D rig) | "reference" (10-state model)
