@@ -155,6 +155,15 @@ def cmd_simulate(args) -> int:
             f"motor rating {'EXCEEDED' if s['motor_rating_exceeded'] else 'ok'}; "
             f"{effort} ({s['solver']}) in {s['wall_time_s']:.1f} s{open_cmd}"
         )
+        b = s.get("braking")
+        if b is not None:  # a brake demand (issue 11): the stop against the best achievable
+            stop = "not stopped" if b["stopping_time"] is None else f"{b['stopping_time']:.3f} s"
+            best = b["best_stopping_time"]
+            print(
+                f"{path}: braking: stopping time {stop} (best achievable "
+                f"{'-' if best is None else f'{best:.3f} s'}), longest lock-up "
+                f"{max(b['longest_lockup']):.3f} s"
+            )
         code = 0
     if live is not None:
         code = max(code, _finish_live(live, result, url))
