@@ -91,8 +91,8 @@ def test_best_stopping_time_closed_form():
 
 
 def test_open_loop_on_she_locks_and_stops_at_the_best():
-    """Without protection ('none') every wheel locks (and turns backwards) within ~0.1 s of
-    the demand passing the adhesion; on SHE a sliding wheel still transmits mu N, the law's
+    """Without protection ('none') every wheel locks (measured: at 0.76 s, 0.5 s after the
+    demand passes the adhesion); on SHE a sliding wheel still transmits mu N, the law's
     peak, so the rail stops as fast as the best achievable: an independent check of that
     computation (measured 0.05 % apart; 0.5 % allows for the wheels' inertia in the ramp)."""
     _cfg, r = _run(creep_law="she", controller="none")
