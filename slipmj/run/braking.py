@@ -70,6 +70,8 @@ def best_stopping_time(config, series: dict, inertias, friction_steps) -> float 
 
     sc, p = config.scenario, config.params
     demand = sc.demand
+    if not math.isfinite(demand.start):
+        return None  # a demand that stays 0: no braking to time
     axles = p.axles
     j_w, j_eq = inertias if inertias else ([a.wheel_inertia for a in axles], p.rail_inertia)
     c = p.shaft.damping
