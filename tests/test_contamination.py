@@ -74,15 +74,20 @@ def _law_force_error(result, law, axle, rows) -> float:
     return worst
 
 
-@pytest.mark.parametrize("model", ["reference", "rig"])
+@pytest.mark.parametrize("model", ["reference", "rig", "compliant"])
 def test_condition_event_switches_the_law_in_the_plant(tmp_path, model):
     """Axle 2 turns wet at 0.3 s: from then on its recorded force is the wet-shape law of the
     recorded state, before it the dry one; the other axles stay dry. Tolerance 1e-6 of mu N:
-    the reference plant records the law at its state exactly (measured ~1e-16); the rig's
-    normal load is its constraint force, read one step apart from the force (measured
+    the reference plant records the law at its state exactly (measured ~1e-16); the rigs'
+    normal load is a constraint force, read one step apart from the force (measured
     < 1e-9)."""
-    path = _file(tmp_path, events='{ t = 0.3, axle = 2, condition = "wet" }', model=model)
-    r = simulate(resolve_run(str(path)), visual=False)
+    kind = "rig" if model == "compliant" else model
+    path = _file(tmp_path, events='{ t = 0.3, axle = 2, condition = "wet" }', model=kind)
+    # the compliant rig: rotors on couplings (KTR ROTEX 19's 1280 N m/rad, as its tests use)
+    over = {"coupling.stiffness": 1280.0} if model == "compliant" else None
+    r = simulate(resolve_run(str(path), set_overrides=over), visual=False)
+    if model == "compliant":
+        assert "coupling_torque" in r.series  # it ran on the compliant plant
     t = r.series["t"]
     after, before = t >= 0.3 + 1e-9, t < 0.3 - 1e-9
     dry, wet = _shape(TABLE2_DRY), _shape(TABLE2_WET)
