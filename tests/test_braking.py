@@ -263,12 +263,19 @@ def test_comparison_reports_braking(tmp_path):
 
 def test_braking_and_conditions_stay_off_the_batch_path():
     """The batched rig loop has neither a brake demand nor per-axle laws: such runs go the
-    per-simulation way (slipmj.engine.batch.batch_key None)."""
+    per-simulation way (slipmj.engine.batch.batch_key None). The rigid drive train is set
+    throughout, since the compliant rig (the library's default) never batches: the control
+    case shows that braking or a condition event is then the only reason."""
     from slipmj.engine.batch import batch_key
 
+    rigid = {"coupling.stiffness": "rigid"}
     for name in ("braking-wsp", "ramp-wet"):
         cfg = resolve_run(
-            name, model="rig", controller="paper-fuzzy" if name == "ramp-wet" else "fuzzy"
+            name,
+            model="rig",
+            controller="paper-fuzzy" if name == "ramp-wet" else "fuzzy",
+            set_overrides=rigid,
         )
         assert batch_key(cfg) is None
-    assert batch_key(resolve_run("drop-axle2", model="rig", controller="paper-fuzzy")) is not None
+    control = resolve_run("drop-axle2", model="rig", controller="paper-fuzzy", set_overrides=rigid)
+    assert batch_key(control) is not None
