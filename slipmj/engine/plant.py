@@ -40,7 +40,7 @@ import mujoco
 import numpy as np
 
 from slipmj.contact import SheLaw, contact_coefficients, creepage, resolve_creep_law
-from slipmj.engine.redo import backward_euler, diverged
+from slipmj.engine.redo import backward_euler, diverged, law_state
 from slipmj.engine.structure import (
     contact_jacobian,
     quiet_mujoco_log,
@@ -190,20 +190,7 @@ class RigPlant(VisualSide):
         return 0.5 * float(self.data.qvel @ self._ke)
 
     # -- stepping --------------------------------------------------------------------------------
-    def _evaluate_now(self):
-        """Creep forces at the current state: (F (4), w (4), V (4))."""
-        v = self.data.qvel
-        o5 = float(v[self.rig.rail_dof])
-        loads = self.normal_loads()
-        forces, slips, speeds = [], [], []
-        for i in range(N_AXLES):
-            big_v = self.big_r[i] * o5
-            w = self.r[i] * float(v[self.rig.wheel_dofs[i]]) - big_v
-            f, _ = self.law(w, big_v, loads[i], self.friction[i], self.contacts[i])
-            forces.append(f)
-            slips.append(w)
-            speeds.append(big_v)
-        return forces, slips, speeds
+    _evaluate_now = law_state  # the law at the current state (slipmj.engine.redo)
 
     def advance(
         self,

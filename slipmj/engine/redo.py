@@ -1,13 +1,30 @@
 """The rare paths of :class:`slipmj.engine.plant.RigPlant`: step 4's redo, the backward-Euler
 creep forces of a step that crossed the adhesion peak (:func:`backward_euler`, its
-``_backward_euler``; per contact, :func:`solve_contact`, for the compliant rig too), and the
-divergence report (:func:`diverged`).
+``_backward_euler``; per contact, :func:`solve_contact`, for the compliant rig too), the law's
+state at a reset or event (:func:`law_state`) and the divergence report (:func:`diverged`).
 """
 
 from __future__ import annotations
 
 from slipmj.errors import SimulationDiverged
 from slipmj.params import N_AXLES
+
+
+def law_state(plant):
+    """The law at ``plant``'s (a RigPlant) current state, as at a reset or an event:
+    (F (4) [N], w (4) [m/s], V (4) [m/s])."""
+    v = plant.data.qvel
+    o5 = float(v[plant.rig.rail_dof])
+    loads = plant.normal_loads()
+    forces, slips, speeds = [], [], []
+    for i in range(N_AXLES):
+        big_v = plant.big_r[i] * o5
+        w = plant.r[i] * float(v[plant.rig.wheel_dofs[i]]) - big_v
+        f, _ = plant.law(w, big_v, loads[i], plant.friction[i], plant.contacts[i])
+        forces.append(f)
+        slips.append(w)
+        speeds.append(big_v)
+    return forces, slips, speeds
 
 
 def diverged(plant, n_steps: int, quantity: str = "wheel and rail speeds") -> None:
