@@ -233,3 +233,26 @@ def test_mesh_normals_cached_equal_trimesh(folder, params):
         assert a.dtype == b.dtype == ref.dtype and np.array_equal(a, ref) and np.array_equal(b, ref)
     path.write_bytes(path.read_bytes()[:100])  # truncated: recomputed
     assert all(np.array_equal(a, b) for a, b in zip(mesh_normals(meshes), first, strict=True))
+
+
+@pytest.mark.parametrize("elastic", [False, True])
+def test_compliant_rig_from_the_cache_is_the_compiled_one(tmp_path, monkeypatch, params, elastic):
+    from slipmj.mjcf.cache import cached_compliant_rig
+    from slipmj.mjcf.compliance import compile_compliant_rig
+
+    monkeypatch.setenv(CACHE_ENV, str(tmp_path))
+    built = cached_compliant_rig(params, elastic_shaft=elastic)  # miss: compiled, stored
+    loaded = cached_compliant_rig(params, elastic_shaft=elastic)  # hit
+    assert isinstance(loaded.rig.geometry, CachedLayout)
+    assert not isinstance(built.rig.geometry, CachedLayout)
+    fresh = compile_compliant_rig(params, elastic_shaft=elastic)
+    for name in ("rotor_dofs", "rotor_qpos", "rail_dofs", "rail_qpos"):
+        assert getattr(loaded, name) == getattr(fresh, name)
+    assert bool(loaded.rail_dofs) == elastic
+    assert loaded.rig.wheel_dofs == fresh.rig.wheel_dofs
+    assert np.array_equal(_trajectory(loaded.rig.model, 200), _trajectory(fresh.rig.model, 200))
+    assert loaded.rig.full_model().nmesh == fresh.rig.full_model().nmesh
+    # the rigid rig of the same set is another entry
+    assert len(list(tmp_path.glob("rig-*.zip"))) == 1
+    cached_rig(params)
+    assert len(list(tmp_path.glob("rig-*.zip"))) == 2

@@ -42,9 +42,9 @@ from slipmj.engine.redo import solve_contact
 from slipmj.engine.structure import contact_jacobian, quiet_mujoco_log
 from slipmj.engine.visual_side import VisualSide
 from slipmj.errors import InputError, SimulationDiverged
+from slipmj.mjcf.cache import cached_compliant_rig
 from slipmj.mjcf.compliance import (
     CompliantRigModel,
-    compile_compliant_rig,
     node_contact_jacobian,
     node_inertias,
     spin_inertias,
@@ -350,7 +350,8 @@ def make_compliant_plant(
         raise InputError("--dt", "dt", dt, "a step in (0, 0.02] s")
     law = SheLaw() if creep_law is None else resolve_creep_law(creep_law)
     quiet_mujoco_log()
-    crig = compile_compliant_rig(
+    # compile_compliant_rig through the compiled-model cache (slipmj.mjcf.cache)
+    crig = cached_compliant_rig(
         params,
         timestep=dt,
         motor_ctrllimited=(motor == "rated"),

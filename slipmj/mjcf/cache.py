@@ -97,11 +97,24 @@ def _trimesh_version() -> str:
     return found[-1] if found else "unknown"
 
 
-def model_key(params: RigParameters, *, timestep: float, motor_ctrllimited: bool) -> str:
-    """The cache key of a rig (module docstring): 64 hex digits."""
+COMPLIANT_MODULES = ("slipmj/mjcf/compliance.py",)
+"""What the compliant rig's model comes from beyond :data:`GENERATOR_MODULES`."""
+
+
+def model_key(
+    params: RigParameters,
+    *,
+    timestep: float,
+    motor_ctrllimited: bool,
+    variant: str = "rigid",
+) -> str:
+    """The cache key of a rig (module docstring): 64 hex digits. ``variant``: 'rigid'
+    (compile_rig), 'compliant' or 'compliant-elastic-shaft' (compile_compliant_rig)."""
+    code = GENERATOR_MODULES + (COMPLIANT_MODULES if variant != "rigid" else ())
     return digest(
         {
             "format": FORMAT_VERSION,
+            "variant": variant,
             "params": canonical(params),
             "timestep": repr(float(timestep)),
             "motor_ctrllimited": bool(motor_ctrllimited),
@@ -109,7 +122,7 @@ def model_key(params: RigParameters, *, timestep: float, motor_ctrllimited: bool
             "numpy": np.__version__,
             "trimesh": _trimesh_version(),
             "python": f"{sys.version_info[0]}.{sys.version_info[1]}",
-            "code": source_digest(GENERATOR_MODULES),
+            "code": source_digest(code),
         }
     )
 
@@ -126,25 +139,68 @@ def cached_rig(
     from the cache, built and stored on a miss (module docstring). Its ``full_model()`` is
     the cached full model; ``spec`` is None and ``geometry`` a :class:`CachedLayout` for a
     loaded rig (a freshly built one has both, as compile_rig gives them)."""
+
+    def build() -> RigModel:
+        return compile_rig(
+            params, timestep=timestep, motor_ctrllimited=motor_ctrllimited, physics_only=True
+        )
+
+    options = {"timestep": timestep, "motor_ctrllimited": motor_ctrllimited, "variant": "rigid"}
+    return _through_cache(params, options, build, lambda rig: rig, lambda _rig: {}, lambda r, _e: r)
+
+
+def cached_compliant_rig(
+    params: RigParameters,
+    *,
+    timestep: float = 1e-3,
+    motor_ctrllimited: bool = True,
+    elastic_shaft: bool = False,
+):
+    """:func:`slipmj.mjcf.compliance.compile_compliant_rig` through the cache (as
+    :func:`cached_rig`; the rotor and shaft-node addresses are kept in the entry's meta)."""
+    from slipmj.mjcf.compliance import CompliantRigModel, compile_compliant_rig
+
+    def build():
+        return compile_compliant_rig(
+            params,
+            timestep=timestep,
+            motor_ctrllimited=motor_ctrllimited,
+            elastic_shaft=elastic_shaft,
+        )
+
+    def extra_of(crig) -> dict:
+        return {name: list(getattr(crig, name)) for name in _COMPLIANT_IDS}
+
+    def restore(rig: RigModel, extra: dict):
+        ids = {name: tuple(int(x) for x in extra[name]) for name in _COMPLIANT_IDS}
+        return CompliantRigModel(rig=rig, **ids)
+
+    variant = "compliant-elastic-shaft" if elastic_shaft else "compliant"
+    options = {"timestep": timestep, "motor_ctrllimited": motor_ctrllimited, "variant": variant}
+    return _through_cache(params, options, build, lambda c: c.rig, extra_of, restore)
+
+
+_COMPLIANT_IDS = ("rotor_dofs", "rotor_qpos", "rail_dofs", "rail_qpos")
+
+
+def _through_cache(params, options: dict, build, rig_of, extra_of, restore):
+    """``build()`` (a compiled rig, or something holding one: ``rig_of``) from the cache:
+    a hit is ``restore(loaded RigModel, extra)``, a miss builds and stores the rig's models
+    and ``extra_of(built)`` (JSON-able ids)."""
     folder = cache_dir()
     if folder is None:
-        return compile_rig(
-            params, timestep=timestep, motor_ctrllimited=motor_ctrllimited, physics_only=True
-        )
-    key = model_key(params, timestep=timestep, motor_ctrllimited=motor_ctrllimited)
+        return build()
+    key = model_key(params, **options)
     path = entry_path(key, folder)
-
-    def rebuild() -> RigModel:
-        return compile_rig(
-            params, timestep=timestep, motor_ctrllimited=motor_ctrllimited, physics_only=True
-        )
-
-    rig = _load(path, key, params, rebuild)
-    if rig is not None:
-        return rig
-    rig = rebuild()
-    _store(path, key, rig)
-    return rig
+    loaded = _load(path, key, params, lambda: rig_of(build()))
+    if loaded is not None:
+        try:
+            return restore(*loaded)
+        except (KeyError, TypeError, ValueError):
+            pass  # an entry without the ids this kind needs: rebuilt
+    built = build()
+    _store(path, key, rig_of(built), extra_of(built))
+    return built
 
 
 # -- reading and writing entries ----------------------------------------------------------------
@@ -172,7 +228,7 @@ def _layout(rig: RigModel) -> dict:
     }
 
 
-def _store(path: Path, key: str, rig: RigModel) -> None:
+def _store(path: Path, key: str, rig: RigModel, extra: dict) -> None:
     """Write the entry of ``rig`` atomically; a folder that cannot be written is skipped."""
     physics = _model_bytes(rig.model)
     full = _model_bytes(rig.full_model())
@@ -184,6 +240,7 @@ def _store(path: Path, key: str, rig: RigModel) -> None:
             "full.mjb": hashlib.sha256(full).hexdigest(),
         },
         "layout": _layout(rig),
+        "extra": extra,
     }
     blob = io.BytesIO()
     with zipfile.ZipFile(blob, "w", zipfile.ZIP_STORED) as z:
@@ -198,9 +255,9 @@ def _checked(z: zipfile.ZipFile, meta: dict, name: str) -> bytes | None:
     return data if hashlib.sha256(data).hexdigest() == meta["sha256"][name] else None
 
 
-def _load(path: Path, key: str, params: RigParameters, rebuild) -> RigModel | None:
-    """The rig stored at ``path``, or None if it is absent or does not check out;
-    ``rebuild()`` compiles it afresh (the full model's fallback)."""
+def _load(path: Path, key: str, params: RigParameters, rebuild) -> tuple[RigModel, dict] | None:
+    """(The rig stored at ``path``, its meta's extra ids), or None if it is absent or does
+    not check out; ``rebuild()`` compiles the rig afresh (the full model's fallback)."""
     try:
         with zipfile.ZipFile(path) as z:
             meta = json.loads(z.read("meta.json"))
@@ -228,7 +285,8 @@ def _load(path: Path, key: str, params: RigParameters, rebuild) -> RigModel | No
     except (OSError, KeyError, TypeError, ValueError, zipfile.BadZipFile):
         return None  # absent, truncated, not a zip, bad json or fields, MuJoCo refused it
     rig = _ids(model, None, layout, params, True)  # type: ignore[arg-type]
-    return dataclasses.replace(rig, full_loader=lambda: _load_full(path, meta, rebuild))
+    rig = dataclasses.replace(rig, full_loader=lambda: _load_full(path, meta, rebuild))
+    return rig, meta.get("extra", {})
 
 
 def _load_full(path: Path, meta: dict, rebuild) -> mujoco.MjModel:
