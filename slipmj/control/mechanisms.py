@@ -274,6 +274,22 @@ class SlipController:
                     driver[i] = dk
         return (torque[0], torque[1], torque[2], torque[3])
 
+    def sample_constants(self) -> dict[str, object]:
+        """The constants :meth:`update` uses per sample, as it uses them (for a vectorised
+        form over many controllers, slipmj.engine.batch_control): sample_period [s],
+        torque_step (Ts x torque_gain) [N m], rate_alpha (the low-pass a) [1],
+        inv_rate_scale [s], inv_slip_target (4) [1], slip_target_schedule (the checked
+        table, or None), least_slip (the selection rule) [bool]."""
+        return {
+            "sample_period": self._ts,
+            "torque_step": self._step,
+            "rate_alpha": self._alpha,
+            "inv_rate_scale": self._inv_rs,
+            "inv_slip_target": self._inv_xs,
+            "slip_target_schedule": self._schedule,
+            "least_slip": self._least,
+        }
+
     def telemetry(self) -> tuple[float, ...]:
         """(creepage, slip_error, slip_rate [1/s], torque [N m], torque_rate, driver) x 4."""
         return (

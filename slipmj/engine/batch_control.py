@@ -1,11 +1,15 @@
-"""Today's fuzzy slip controller (:class:`slipmj.control.SlipController`) over B simulations.
+"""The paper's fuzzy slip controller (:class:`slipmj.control.SlipController`) over B simulations.
 
 Knows nothing of MuJoCo: arrays of speeds in, arrays of torque commands out. Built from the
 B scalar controllers the single runs would use (:func:`slipmj.run.simulate.make_run_controller`)
-so every gain, radius and slip target is the one the single run has; the operations are the
-scalar ones in the same order, so each simulation's commands equal its single run's (tests).
-A slip-target schedule (a law whose peak moves with speed) is interpolated per simulation
-with the scalar helper.
+through their public :meth:`~slipmj.control.SlipController.sample_constants`, so every gain,
+radius and slip target is the one the single run has. Every mechanism and selection rule in
+one batch: each axle's driving axle is found as the first extreme creepage among its group's
+axles (the scalar loop's strict comparisons in axle order pick the first one too), then one
+surface evaluation over all B x 4 axles (axles of one group get the same inputs, so the same
+output). The operations are the scalar ones in the same order, so each simulation's commands
+equal its single run's (tests/test_batch.py). A slip-target schedule (a law whose peak moves
+with speed) is interpolated per simulation with the scalar helper.
 """
 
 from __future__ import annotations
@@ -14,42 +18,48 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from slipmj.control.mechanisms import SlipController, _interp
+from slipmj.control.controller_settings import interp_clamped
+from slipmj.control.mechanisms import SlipController
 
 
 class VectorSurface:
-    """:class:`slipmj.control.CompiledSurface` evaluated over arrays (same bilinear steps)."""
+    """:class:`slipmj.control.CompiledSurface` evaluated over arrays (the same bilinear
+    steps as its scalar call, from its public grids and values)."""
 
     def __init__(self, surface) -> None:
-        self.ne, self.nr = surface._ne, surface._nr
-        self.e0, self.e1, self.r0, self.r1 = surface._e0, surface._e1, surface._r0, surface._r1
-        self.ie, self.ir = surface._ie, surface._ir
-        self.z = np.asarray(surface._z, dtype=float)
+        eg, rg = surface.error_grid, surface.rate_grid
+        self.ne, self.nr = int(eg.size), int(rg.size)
+        self.e0, self.e1 = float(eg[0]), float(eg[-1])
+        self.r0, self.r1 = float(rg[0]), float(rg[-1])
+        self.ie = (self.ne - 1) / (self.e1 - self.e0)
+        self.ir = (self.nr - 1) / (self.r1 - self.r0)
+        self.z = np.asarray(surface.values, dtype=float).ravel()
 
     def __call__(self, error: np.ndarray, rate: np.ndarray) -> np.ndarray:
-        fe = np.where(
-            error <= self.e0,
-            0.0,
-            np.where(error >= self.e1, self.ne - 1.0, (error - self.e0) * self.ie),
-        )
-        fr = np.where(
-            rate <= self.r0,
-            0.0,
-            np.where(rate >= self.r1, self.nr - 1.0, (rate - self.r0) * self.ir),
-        )
-        i = np.minimum(fe.astype(np.int64), self.ne - 2)
-        j = np.minimum(fr.astype(np.int64), self.nr - 2)
+        fe = (error - self.e0) * self.ie
+        fe[error <= self.e0] = 0.0
+        fe[error >= self.e1] = self.ne - 1.0
+        fr = (rate - self.r0) * self.ir
+        fr[rate <= self.r0] = 0.0
+        fr[rate >= self.r1] = self.nr - 1.0
+        i = fe.astype(np.int64)
+        np.minimum(i, self.ne - 2, out=i)
+        j = fr.astype(np.int64)
+        np.minimum(j, self.nr - 2, out=j)
         ae = fe - i
         ar = fr - j
         z, nr = self.z, self.nr
         k = i * nr + j
-        lo = z[k] + (z[k + nr] - z[k]) * ae
-        hi = z[k + 1] + (z[k + nr + 1] - z[k + 1]) * ae
+        z00, z10 = z[k], z[k + nr]
+        z01, z11 = z[k + 1], z[k + nr + 1]
+        lo = z00 + (z10 - z00) * ae
+        hi = z01 + (z11 - z01) * ae
         return lo + (hi - lo) * ar
 
 
 class VectorSlipController:
-    """B :class:`SlipController` s of one mode and selection, stepped together.
+    """B :class:`SlipController` s (any modes and selections, one compiled surface),
+    stepped together.
 
     ``update(omega_wheel (B, 4), omega_rail (B,))`` returns the (B, 4) torque commands [N m];
     ``telemetry()`` the (B, 24) values in :data:`slipmj.control.TELEMETRY_NAMES` order.
@@ -58,28 +68,41 @@ class VectorSlipController:
     def __init__(self, controllers: Sequence[SlipController]) -> None:
         first = controllers[0]
         for c in controllers:
-            if c.groups != first.groups or c.selection != first.selection:
-                raise ValueError("batch controllers must share mode and selection")
-            if c.surface is not first.surface:
+            if c.surface is not first.surface and c.groups:
                 raise ValueError("batch controllers must share one compiled surface")
-        self.groups = first.groups
         self.telemetry_names = first.telemetry_names
-        self.least = first._least
-        self.surface = VectorSurface(first.surface) if first.groups else None
+        with_surface = next((c for c in controllers if c.groups), None)
+        self.surface = VectorSurface(with_surface.surface) if with_surface else None
+        consts = [c.sample_constants() for c in controllers]
+        n = len(controllers)
 
-        def col(name: str) -> np.ndarray:
-            return np.array([getattr(c, name) for c in controllers], dtype=float)[:, None]
+        def col(values) -> np.ndarray:
+            return np.array(values, dtype=float)[:, None]
 
-        self.ts, self.alpha, self.step = col("_ts"), col("_alpha"), col("_step")
-        self.lo, self.hi = col("torque_min"), col("torque_max")
-        self.inv_rs, self.vmin = col("_inv_rs"), col("min_rail_speed")
+        self.ts = col([k["sample_period"] for k in consts])
+        self.alpha = col([k["rate_alpha"] for k in consts])
+        self.step = col([k["torque_step"] for k in consts])
+        self.inv_rs = col([k["inv_rate_scale"] for k in consts])
+        self.lo = col([c.torque_min for c in controllers])
+        self.hi = col([c.torque_max for c in controllers])
+        self.vmin = col([c.min_rail_speed for c in controllers])
         self.r = np.array([c.wheel_radii for c in controllers], dtype=float)
         self.rr = np.array([c.rail_radii for c in controllers], dtype=float)
         self.xs = np.array([c.slip_target for c in controllers], dtype=float)
-        self.ixs = np.array([c._inv_xs for c in controllers], dtype=float)
-        self.schedules = [c._schedule for c in controllers]
+        self.ixs = np.array([k["inv_slip_target"] for k in consts], dtype=float)
+        self.schedules = [k["slip_target_schedule"] for k in consts]
+        self.any_schedule = any(s is not None for s in self.schedules)
+        # members[b, i, j]: axle j is in axle i's group (sim b); sign: +1 least-slip (argmin
+        # of xi), -1 largest-slip (argmin of -xi: the same comparisons, negated exactly)
+        self.members = np.zeros((n, 4, 4), dtype=bool)
+        for b, c in enumerate(controllers):
+            for group in c.groups:
+                for i in group:
+                    self.members[b, i, list(group)] = True
+        self.controlled = self.members.any(axis=2)
+        self.any_control = bool(self.controlled.any())
+        self.sign = col([1.0 if k["least_slip"] else -1.0 for k in consts])[:, :, None]
         self.torque = np.array([c.torque for c in controllers], dtype=float)
-        n = len(controllers)
         self.creepage = np.zeros((n, 4))
         self.slip_error = np.zeros((n, 4))
         self.slip_rate = np.zeros((n, 4))
@@ -87,21 +110,24 @@ class VectorSlipController:
         self.driver = np.zeros((n, 4))
         self.primed = False
 
+    def _targets(self, omega_rail: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        xs, ixs, rr = self.xs.copy(), self.ixs.copy(), self.rr
+        for b, sch in enumerate(self.schedules):
+            if sch is not None:
+                w5 = float(omega_rail[b])
+                x = [interp_clamped(abs(rr[b, i] * w5), *sch[i]) for i in range(4)]
+                xs[b] = x
+                ixs[b] = [1.0 / v for v in x]
+        self.ixs = ixs
+        return xs, ixs
+
     def update(self, omega_wheel: np.ndarray, omega_rail: np.ndarray) -> np.ndarray:
         w5 = omega_rail[:, None]
-        rr = self.rr
-        xs, ixs = self.xs, self.ixs
-        if any(s is not None for s in self.schedules):
-            xs, ixs = xs.copy(), ixs.copy()
-            for b, sch in enumerate(self.schedules):
-                if sch is not None:
-                    x = [_interp(abs(rr[b, i] * float(omega_rail[b])), *sch[i]) for i in range(4)]
-                    xs[b] = x
-                    ixs[b] = [1.0 / v for v in x]
-            self.ixs = ixs
-        v = np.abs(rr * w5)
-        v = np.where(v < self.vmin, self.vmin, v)
-        xi = (self.r * omega_wheel - rr * w5) / v
+        xs, ixs = self._targets(omega_rail) if self.any_schedule else (self.xs, self.ixs)
+        rw = self.rr * w5
+        v = np.abs(rw)
+        np.maximum(v, self.vmin, out=v)  # as 'if v < vmin: v = vmin' (v >= 0, no NaN here)
+        xi = (self.r * omega_wheel - rw) / v
         e = (xi - xs) * ixs
         if self.primed:
             self.slip_rate = self.slip_rate + self.alpha * (
@@ -109,24 +135,21 @@ class VectorSlipController:
             )
         self.creepage, self.slip_error = xi, e
         self.primed = True
-        if not self.groups:
+        if not self.any_control:
             return self.torque
-        rows = np.arange(xi.shape[0])
-        torque = self.torque.copy()
-        for group in self.groups:
-            k = np.full(xi.shape[0], group[0])
-            for j in group[1:]:
-                better = xi[:, j] < xi[rows, k] if self.least else xi[:, j] > xi[rows, k]
-                k = np.where(better, j, k)
-            u = self.surface(e[rows, k], self.slip_rate[rows, k] * self.inv_rs[:, 0])
-            for i in group:
-                x = torque[:, i] + self.step[:, 0] * u
-                lo, hi = self.lo[:, 0], self.hi[:, 0]
-                torque[:, i] = np.where(x < lo, lo, np.where(x > hi, hi, x))
-                self.torque_rate[:, i] = u
-                self.driver[:, i] = k + 1.0
-        self.torque = torque
-        return torque
+        # each axle's driver: the first extreme creepage of its group
+        key = np.where(self.members, (self.sign * xi[:, None, :]), np.inf)
+        k = key.argmin(axis=2)
+        ek = np.take_along_axis(e, k, axis=1)
+        rk = np.take_along_axis(self.slip_rate, k, axis=1)
+        u = self.surface(ek, rk * self.inv_rs)  # type: ignore[misc]
+        x = self.torque + self.step * u
+        x = np.where(x < self.lo, self.lo, np.where(x > self.hi, self.hi, x))
+        ctl = self.controlled
+        self.torque = np.where(ctl, x, self.torque)
+        self.torque_rate = np.where(ctl, u, self.torque_rate)
+        self.driver = np.where(ctl, k + 1.0, self.driver)
+        return self.torque
 
     def telemetry(self) -> np.ndarray:
         return np.concatenate(

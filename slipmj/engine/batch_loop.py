@@ -34,13 +34,14 @@ class BatchRun:
         if any(m is not models[0] for m in models):
             self.batch.set_models(models)
         self.law = configs[0].creep_law
-        # one vectorised controller per (mode, selection) among the simulations; none: held
+        # one vectorised controller for every mode and selection (per compiled surface, in
+        # practice one); mode none: no controller, torques held
         parts: dict = {}
         for b, (c, cfg) in enumerate(zip(controllers, configs, strict=True)):
             if c is not None:
                 c = controllers[b] = c.controller  # OracleSampler -> its SlipController
                 c.reset(tuple(cfg.scenario.torque))
-                parts.setdefault((c.groups, c.selection, id(c.surface)), []).append(b)
+                parts.setdefault(id(c.surface) if c.groups else None, []).append(b)
         self.ctl = [
             (np.array(sims), VectorSlipController([controllers[b] for b in sims]))
             for sims in parts.values()
