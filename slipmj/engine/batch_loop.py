@@ -20,6 +20,15 @@ from slipmj.errors import SimulationDiverged
 from slipmj.plant import SNAPSHOT_WIDTH
 
 
+def _index(ids) -> slice | list[int]:
+    """Evenly spaced indices as a slice (a view into MuJoCo's arrays), else the list."""
+    ids = [int(i) for i in ids]
+    step = ids[1] - ids[0] if len(ids) > 1 else 1
+    if step > 0 and ids == list(range(ids[0], ids[-1] + 1, step)):
+        return slice(ids[0], ids[-1] + 1, step)
+    return ids
+
+
 class BatchRun:
     """The step loop of :func:`simulate_batch` (state and arrays of B simulations)."""
 
@@ -79,8 +88,9 @@ class BatchRun:
         bt = self.batch
         qpos, qvel, qfrc = bt.bind("qpos"), bt.bind("qvel"), bt.bind("qfrc_applied")
         ctrl, sens = bt.bind("ctrl"), bt.bind("sensordata")
-        wd, kr = list(rig.wheel_dofs), rig.rail_dof
-        motors, sadr = list(rig.motor_ids), list(rig.normal_force_adr)
+        # views, not fancy-index copies, where the indices are evenly spaced (the rig's are)
+        wd, kr = _index(rig.wheel_dofs), rig.rail_dof
+        motors, sadr = _index(rig.motor_ids), _index(rig.normal_force_adr)
         bt.reset(keyframe=rig.home_key, stage=mujoco.mjtStage.mjSTAGE_NONE)
         for b, c in enumerate(cfgs):
             qvel[b, wd] = c.scenario.omega_wheel
@@ -125,63 +135,73 @@ class BatchRun:
             u = self._sample(u, o, o5)
             self._record_tele(alive)
         chunk_start = np.zeros(nb, dtype=int)
+        q, r, bw, br = self.q, self.r, self.bw, self.br
+        law, mu, contacts, limited = self.law.vectorized, self.mu, self.contacts, self.limited
+        step, vel = bt.step, mujoco.mjtStage.mjSTAGE_VEL
+        ctl = bool(self.ctl)
+        acc0, acc1, acc2 = acc[:, 0], acc[:, 1], acc[:, 2]
         for k in range(n_total):
-            for b, axle, mu in events.get(k, ()):
-                self.mu[b, axle - 1] = mu
+            for b, axle, f in events.get(k, ()):
+                mu[b, axle - 1] = f
                 cache_ok[b] = False
             loads = sens[:, sadr]
-            V = self.q * o5[:, None]
-            w = self.r * o - V
-            hit = cache_ok & (np.abs(w - cx).sum(axis=1) <= 4e-12)
+            V = q * o5[:, None]
+            w = r * o - V
+            # the single run's cache test: sum |w - w_cached| <= 4e-12 and o5 unchanged
+            dw = np.abs(w - cx)
+            hit = (dw[:, 0] + dw[:, 1] + dw[:, 2] + dw[:, 3] <= 4e-12) & cache_ok
             hit &= np.abs(o5 - c5) <= 1e-12 * (1.0 + np.abs(o5))
             if hit.all():
                 F, D = cE, cH
             else:
-                F, D = self.law.vectorized(w, V, loads, self.mu, self.contacts)
-                F = np.where(hit[:, None], cE, F)
-                D = np.where(hit[:, None], cH, D)
-            if self.limited:
-                t = self._limit(u, o)
-            else:
-                t = u
+                F, D = law(w, V, loads, mu, contacts)
+                if hit.any():
+                    F = np.where(hit[:, None], cE, F)
+                    D = np.where(hit[:, None], cH, D)
+            t = self._limit(u, o) if limited else u
             ctrl[:, motors] = t
             G, p, p5, x, P, E, H = self._solve(o, o5, t, F, D, loads)
-            qfrc[:, wd] = -self.r * G
-            qG = self.q * G
+            qfrc[:, wd] = -r * G
+            qG = q * G
             qfrc[:, kr] = qG[:, 0] + qG[:, 1] + qG[:, 2] + qG[:, 3]
-            last_qpos[alive] = qpos[alive]
-            bt.step(stage=mujoco.mjtStage.mjSTAGE_VEL)
-            s = p.sum(axis=1) + p5
-            bad = alive & ~((-1e9 < s) & (s < 1e9))
+            np.copyto(last_qpos, qpos, where=alive[:, None])
+            step(stage=vel)
+            s = p[:, 0] + p[:, 1] + p[:, 2] + p[:, 3] + p5
+            # energy over the step, trapezoidal (RigPlant.advance's sums, in its order)
             tp = t * (o + p)
             gw = G * (w + x)
-            bp = self.bw * p * (o + p)
-            acc[:, 0] += tp[:, 0] + tp[:, 1] + tp[:, 2] + tp[:, 3]
-            acc[:, 1] += gw[:, 0] + gw[:, 1] + gw[:, 2] + gw[:, 3]
-            acc[:, 2] += self.br * p5 * (o5 + p5) + bp[:, 0] + bp[:, 1] + bp[:, 2] + bp[:, 3]
+            bp = bw * p * (o + p)
+            acc0 += tp[:, 0] + tp[:, 1] + tp[:, 2] + tp[:, 3]
+            acc1 += gw[:, 0] + gw[:, 1] + gw[:, 2] + gw[:, 3]
+            acc2 += br * p5 * (o5 + p5) + bp[:, 0] + bp[:, 1] + bp[:, 2] + bp[:, 3]
             cx, c5, cE, cH = x, p5, E, H
             cache_ok[:] = True
             o, o5 = qvel[:, wd].copy(), qvel[:, kr].copy()
             k1 = k + 1
             self.torque, self.law_state = t, [E, x, P]
             boundary = k1 % rec_every == 0 or k1 == n_total
-            ev_next = [b for b, _a, _m in events.get(k1, ())]
-            if bad.any():
+            ev_next = events.get(k1)
+            if not ((-1e9 < s) & (s < 1e9)).all():
+                bad = alive & ~((-1e9 < s) & (s < 1e9))
                 self._diverge(np.flatnonzero(bad), chunk_start, k1, o, o5)
                 alive &= ~bad
+                if not alive.any():
+                    break
             if boundary or ev_next:
-                fold = np.ones(nb, dtype=bool) if boundary else np.isin(np.arange(nb), ev_next)
+                # a diverged simulation's totals stop at its last whole chunk, as the single
+                # run's (its advance() raised before adding the chunk)
+                fold = alive.copy()
+                if not boundary:
+                    fold &= np.isin(np.arange(nb), [b for b, _a, _m in ev_next])  # type: ignore[union-attr]
                 self.energy[fold] += 0.5 * h * acc[fold]
                 acc[fold] = 0.0
                 chunk_start[fold] = k1
-            if self.ctl and k1 % ctl_every == 0 and k1 < n_total:
+            if ctl and k1 % ctl_every == 0 and k1 < n_total:
                 u = self._sample(u, o, o5)
             if boundary:
                 self._record(k1, o, o5, sens[:, sadr], alive)
-                if self.ctl:
+                if ctl:
                     self._record_tele(alive)
-            if not alive.any():
-                break
         self.ke1 = self._kinetic(last_qpos)
 
     def _limit(self, u: np.ndarray, o: np.ndarray) -> np.ndarray:
