@@ -75,12 +75,14 @@ def can_batch(configs: Sequence) -> bool:
     return len(keys) == 1 and None not in keys
 
 
-def simulate_batch(configs: Sequence, *, nthread: int = 0) -> list:
+def simulate_batch(configs: Sequence, *, nthread: int = 0, telemetry: bool = True) -> list:
     """Run each config as :func:`slipmj.run.simulate` would (without 3D poses); returns one
     :class:`~slipmj.run.RunResult` per config, in order. ``nthread``: MuJoCo's batch threads
-    (0: all CPUs)."""
+    (0: all CPUs); ``telemetry``: record the controllers' telemetry series (the summaries
+    do not use them; a sweep without ``--keep-series`` saves their memory)."""
     from slipmj.run.checks import audit_energy, settle_summary
     from slipmj.run.metrics import summarize
+    from slipmj.run.result import Failure
     from slipmj.run.simulate import RunResult, make_run_controller
 
     if not can_batch(configs):
@@ -95,7 +97,7 @@ def simulate_batch(configs: Sequence, *, nthread: int = 0) -> list:
         env = motor_envelope(c.params, sc0.motor)
         plants.append(RigPlant(rig, c.params, c.creep_law, env))
     controllers = [make_run_controller(c) for c in configs]
-    run = BatchRun(configs, plants, controllers, nthread)
+    run = BatchRun(configs, plants, controllers, nthread, telemetry)
     run.run()
     wall = (time.perf_counter() - wall0) / len(configs)
     out = []
@@ -103,6 +105,8 @@ def simulate_batch(configs: Sequence, *, nthread: int = 0) -> list:
         series, energy, status, message, tele_names, steps, inertias = run.result(b)
         summary, events, derived = summarize(c, series, energy, tele_names, inertias=inertias)
         failure = audit_energy(summary) if status == "ok" else None  # as single runs do
+        if run.exc[b] is not None:
+            failure = Failure.from_exception(run.exc[b])
         if failure is not None:
             status, message = failure.kind, failure.message
         summary.update(
@@ -117,6 +121,16 @@ def simulate_batch(configs: Sequence, *, nthread: int = 0) -> list:
         )
         settle_summary(c, summary, series)
         out.append(
-            RunResult(c, series, summary, events, status, message, derived=derived, visual=None)
+            RunResult(
+                c,
+                series,
+                summary,
+                events,
+                status,
+                message,
+                derived=derived,
+                visual=None,
+                failure=failure,
+            )
         )
     return out

@@ -32,7 +32,10 @@ def _index(ids) -> slice | list[int]:
 class BatchRun:
     """The step loop of :func:`simulate_batch` (state and arrays of B simulations)."""
 
-    def __init__(self, configs, plants: list[RigPlant], controllers, nthread: int) -> None:
+    def __init__(
+        self, configs, plants: list[RigPlant], controllers, nthread: int, telemetry: bool = True
+    ) -> None:
+        self.want_telemetry = telemetry
         self.configs, self.plants = configs, plants
         p0 = plants[0]
         self.rig = p0.rig
@@ -82,6 +85,8 @@ class BatchRun:
 
     # -- the loop ------------------------------------------------------------------------------
     def run(self) -> None:
+        from slipmj.run.metrics import friction_steps
+
         cfgs, rig, nb, h = self.configs, self.rig, self.nb, self.h
         c0 = cfgs[0]
         n_total, rec_every, ctl_every = c0.n_steps, c0.record_every, c0.control_every
@@ -105,22 +110,22 @@ class BatchRun:
         t = u.copy() if not self.limited else np.zeros((nb, 4))
         # events per simulation: step -> [(sim, axle, friction)]
         events: dict[int, list] = {}
-        for b, c in enumerate(cfgs):
-            for ev in c.scenario.events:
-                events.setdefault(int(round(ev.t / c.scenario.dt)), []).append(
-                    (b, ev.axle, ev.friction)
-                )
+        for b, c in enumerate(cfgs):  # a ramped event: its steps, as the single run's
+            for te, axle, mu in friction_steps(c):
+                events.setdefault(int(round(te / c.scenario.dt)), []).append((b, axle, mu))
         self.energy = np.zeros((nb, 3))
         acc = np.zeros((nb, 3))
         n_rec = n_total // rec_every + 2
-        self.rows = np.full((n_rec, nb, SNAPSHOT_WIDTH), np.nan)
+        # per simulation contiguous: each result's series are views of its block
+        self.rows = np.full((nb, n_rec, SNAPSHOT_WIDTH), np.nan)
         self.tele = None
-        if self.ctl:
-            self.tele = np.full((n_rec, nb, len(self.ctl[0][1].telemetry_names)), np.nan)
+        if self.ctl and self.want_telemetry:
+            self.tele = np.full((nb, n_rec, len(self.ctl[0][1].telemetry_names)), np.nan)
         self.n_rows = np.zeros(nb, dtype=int)
         self.steps = np.full(nb, n_total)
         self.status = ["ok"] * nb
         self.message = [""] * nb
+        self.exc: list = [None] * nb
         alive = np.ones(nb, dtype=bool)
         # law state at the start: as RigPlant.reset/_evaluate_now (no cache: first step evaluates)
         V = self.q * o5[:, None]
@@ -252,7 +257,7 @@ class BatchRun:
         )
         idx = self.n_rows
         sims = np.flatnonzero(alive)
-        self.rows[idx[sims], sims] = row[sims]
+        self.rows[sims, idx[sims]] = row[sims]
         self.n_rows[sims] += 1
 
     def _sample(self, u: np.ndarray, o: np.ndarray, o5: np.ndarray) -> np.ndarray:
@@ -263,10 +268,12 @@ class BatchRun:
         return u
 
     def _record_tele(self, alive) -> None:
+        if self.tele is None:
+            return
         for sims, ctl in self.ctl:
             live = sims[alive[sims]]
             tele = ctl.telemetry()[alive[sims]]
-            self.tele[self.n_rows[live] - 1, live] = tele
+            self.tele[live, self.n_rows[live] - 1] = tele
 
     def _diverge(self, sims, chunk_start, k1, o, o5) -> None:
         rec = self.configs[0].record_every
@@ -278,6 +285,7 @@ class BatchRun:
                 {"omega_wheel": [round(float(v), 6) for v in o[b]], "omega_rail": float(o5[b])},
             )
             self.status[b], self.message[b] = "diverged", str(exc)
+            self.exc[b] = exc
             self.steps[b] = chunk_start[b]
 
     def _kinetic(self, mass_qpos: np.ndarray) -> np.ndarray:
@@ -301,12 +309,13 @@ class BatchRun:
         from slipmj.run.simulate import _rows_to_series
 
         n = self.n_rows[b]
-        series = _rows_to_series(self.rows[:n, b].copy())
+        series = _rows_to_series(self.rows[b, :n])
         names: tuple[str, ...] = ()
-        if self.tele is not None and self.has_ctl[b]:
+        if self.has_ctl[b]:
             names = tuple(self.ctl[0][1].telemetry_names)
+        if self.tele is not None and self.has_ctl[b]:
             for j, name in enumerate(names):
-                series[f"control_{name}"] = self.tele[:n, b, j].copy()
+                series[f"control_{name}"] = self.tele[b, :n, j]
         pl = self.plants[b]
         energy = {
             "motor_work": float(self.energy[b, 0]),

@@ -42,7 +42,8 @@ def add_sweep_parser(sub) -> None:
         "sweep",
         help="run a parameter sweep from a TOML spec (results table, figures)",
         description="Run every combination of a spec's overrides of one scenario; batches of "
-        "rig runs step together (mujoco.batch) on local worker processes or a Dask cluster.",
+        "runs step together (rig: mujoco.batch; reference model: numpy) on local worker "
+        "processes or a Dask cluster.",
         epilog=EPILOG,
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
@@ -58,10 +59,10 @@ def add_sweep_parser(sub) -> None:
     p.add_argument(
         "--batch-size",
         type=_positive_int,
-        default=1,
+        default=None,
         metavar="N",
-        help="rig runs stepped together per worker (mujoco.batch; default 1: see "
-        "docs/performance.md)",
+        help="most runs stepped together in one batch (rig: mujoco.batch; reference: numpy); "
+        "default: one batch per worker (docs/performance.md)",
     )
     p.add_argument("--quiet", action="store_true", help="no progress bar")
 

@@ -1,10 +1,14 @@
 """Running a sweep: batches of runs on local worker processes or a Dask cluster.
 
-Runs that can share a :func:`slipmj.engine.batch.simulate_batch` (rig, a shipped law, the
-same steps, control mode and motor) go to one worker as a batch; the others run one by one
-(:func:`slipmj.run.simulate`). Each finished run is written at once to
-``DIR/runs/<id>/summary.json`` (atomically), so an interrupted sweep resumes where it stopped;
-the tables and figures are rebuilt from those files at the end (:mod:`slipmj.sweep.results`).
+Runs that can share a batch -- rig runs on :func:`slipmj.engine.batch.simulate_batch`
+(mujoco.batch), fixed-step reference runs on
+:func:`slipmj.reference.batch.simulate_reference_batch` (numpy): a shipped law, the same
+steps, motor, and the paper's controller or none -- go to one worker as a batch, by default
+one batch per worker (:func:`plan_tasks`); the others run one by one
+(:func:`slipmj.run.simulate`). Every result equals its single run. Each finished run is
+written at once to ``DIR/runs/<id>/summary.json`` (atomically), so an interrupted sweep
+resumes where it stopped; the tables and figures are rebuilt from those files at the end
+(:mod:`slipmj.sweep.results`).
 """
 
 from __future__ import annotations
@@ -24,21 +28,43 @@ import numpy as np
 from slipmj.errors import InputError
 from slipmj.sweep.spec import RunSpec, load_spec, resolve, run_specs
 
-MAX_BATCH = 50
-"""Most runs in one batch: memory (the series of 50 controlled runs of 200 s: ~0.37 GB)."""
+MAX_BATCH_BYTES = 0.4e9
+"""Most memory one batch's recorded series may take [bytes] (a 200 s rig run with the
+controller's telemetry: 7.5 MB, so 53 runs; without telemetry -- a sweep without
+``--keep-series`` records none -- 3.7 MB, 108 runs). Two workers stay under 1.5 GB."""
 
-DEFAULT_BATCH_SIZE = 1
-"""Runs per batch by default: 1 (each run its own task on a worker process). Measured on the
-2-core machine under load (docs/performance.md), a worker's batch of 20 rig runs was slower
-per run than the same runs one by one (0.66x): the batch's numpy work per step outweighs
-MuJoCo's at these sizes. ``--batch-size N`` batches up to N runs (results identical)."""
+MAX_BATCH = 1000
+"""Most runs in one batch, whatever their length."""
+
+MIN_BATCH = 4
+"""Fewest runs worth a batch when the size is chosen automatically: below this, a batch's
+fixed cost per step (its numpy calls) is not shared widely enough to beat one run per task
+(docs/performance.md)."""
+
+
+def batch_key(config) -> tuple | None:
+    """What configs must share to run in one batch (rig or reference), or None."""
+    from slipmj.engine.batch import batch_key as rig_key
+    from slipmj.reference.batch import reference_batch_key
+
+    if config.model == "reference":
+        return reference_batch_key(config)
+    return rig_key(config)
+
+
+def max_batch(config, keep_series: bool) -> int:
+    """Most runs of ``config``'s length in one batch (:data:`MAX_BATCH_BYTES`)."""
+    from slipmj.plant import SNAPSHOT_WIDTH
+
+    width = SNAPSHOT_WIDTH + (24 if keep_series else 0)
+    per_run = (config.n_steps // config.record_every + 2) * width * 8
+    return int(max(1, min(MAX_BATCH, MAX_BATCH_BYTES // per_run)))
 
 
 def run_task(runs: list[RunSpec], keep_series: bool = False) -> list[dict[str, Any]]:
     """A worker's job: the runs as one batch where they can share one, else one by one.
     Returns per run {id, status, message, summary, series (arrays, or None)}; a run that
     raises is a 'failed' row with the exception's text, not the end of the task."""
-    from slipmj.engine.batch import can_batch, simulate_batch
     from slipmj.run import simulate
 
     configs, out = [], {}
@@ -48,9 +74,10 @@ def run_task(runs: list[RunSpec], keep_series: bool = False) -> list[dict[str, A
         except Exception as exc:  # validated before; a worker with other files may differ
             out[r.id] = _failed(r, exc)
     results = {}
-    if len(configs) > 1 and can_batch([c for _r, c in configs]):
+    keys = {batch_key(c) for _r, c in configs}
+    if len(configs) > 1 and len(keys) == 1 and None not in keys:
         try:
-            batch = simulate_batch([c for _r, c in configs], nthread=1)
+            batch = _simulate_batch([c for _r, c in configs], keep_series)
             results = {r.id: res for (r, _c), res in zip(configs, batch, strict=True)}
         except Exception:  # find the run that fails: one by one below
             results = {}
@@ -61,7 +88,7 @@ def run_task(runs: list[RunSpec], keep_series: bool = False) -> list[dict[str, A
             except Exception as exc:
                 out[r.id] = _failed(r, exc)
                 continue
-        res = results[r.id]
+        res = results.pop(r.id)
         out[r.id] = {
             "id": r.id,
             "status": res.status,
@@ -70,6 +97,17 @@ def run_task(runs: list[RunSpec], keep_series: bool = False) -> list[dict[str, A
             "series": res.series.to_dict() if keep_series else None,
         }
     return [out[r.id] for r in runs]
+
+
+def _simulate_batch(configs: list, keep_series: bool) -> list:
+    """The batch of the configs' model (telemetry recorded only when the series are kept)."""
+    if configs[0].model == "reference":
+        from slipmj.reference.batch import simulate_reference_batch
+
+        return simulate_reference_batch(configs, telemetry=keep_series)
+    from slipmj.engine.batch import simulate_batch
+
+    return simulate_batch(configs, nthread=1, telemetry=keep_series)
 
 
 def _failed(r: RunSpec, exc: Exception) -> dict[str, Any]:
@@ -114,22 +152,37 @@ def _write_run(folder: Path, run: RunSpec, row: dict[str, Any]) -> None:
 
 
 def plan_tasks(
-    pending: list[tuple[RunSpec, Any]], workers: int, batch_size: int = DEFAULT_BATCH_SIZE
+    pending: list[tuple[RunSpec, Any]],
+    workers: int,
+    batch_size: int | None = None,
+    keep_series: bool = False,
 ) -> list[list[RunSpec]]:
-    """Group runs that can share a batch (up to ``batch_size``); split groups so every worker
-    gets work."""
-    from slipmj.engine.batch import batch_key
+    """Group runs that can share a batch; runs that cannot are tasks of one run.
 
-    groups: dict[Any, list[RunSpec]] = defaultdict(list)
+    batch_size None (the default): one batch per worker -- a group of n runs is split in
+    ceil(n / workers)-run batches (at most :func:`max_batch`), or runs one per task when
+    that is under :data:`MIN_BATCH`. A number: batches of up to that many runs. Runs stay
+    in spec order within a batch."""
+    groups: dict[Any, list[tuple[RunSpec, Any]]] = defaultdict(list)
     tasks: list[list[RunSpec]] = []
     for run, config in pending:
         key = batch_key(config)
         if key is None:
             tasks.append([run])
         else:
-            groups[key].append(run)
-    for runs in groups.values():
-        size = max(1, min(batch_size, MAX_BATCH, math.ceil(len(runs) / max(1, workers))))
+            groups[key].append((run, config))
+    workers = max(1, workers)
+    for members in groups.values():
+        runs = [r for r, _c in members]
+        cap = max_batch(members[0][1], keep_series)
+        if batch_size is None:
+            size = math.ceil(len(runs) / workers)
+            size = 1 if size < MIN_BATCH else min(size, cap)
+        else:
+            size = max(1, min(batch_size, cap))
+        n_tasks = math.ceil(len(runs) / size)
+        # equal shares (the last batch not much smaller than the others)
+        size = math.ceil(len(runs) / n_tasks)
         tasks += [runs[i : i + size] for i in range(0, len(runs), size)]
     return sorted(tasks, key=len, reverse=True)
 
@@ -174,13 +227,13 @@ def run_sweep(
     scheduler: str | None = None,
     keep_series: bool = False,
     progress: bool = True,
-    batch_size: int = DEFAULT_BATCH_SIZE,
+    batch_size: int | None = None,
 ) -> dict[str, Any]:
     """Run (or resume) the sweep of ``spec_path`` into ``out``; returns counts and paths.
 
     workers: local processes (default: the CPU count; 1 runs in this process);
     scheduler: a Dask scheduler address (tcp://HOST:PORT) instead of local processes;
-    batch_size: most runs per mujoco.batch batch (see :data:`DEFAULT_BATCH_SIZE`).
+    batch_size: most runs per batch (None: one batch per worker, see :func:`plan_tasks`).
     """
     from slipmj.sweep.results import write_results
 
@@ -195,7 +248,7 @@ def run_sweep(
     (out / "runs").mkdir(parents=True, exist_ok=True)
     pending = [(r, c) for r, c in resolved if not (out / "runs" / r.id / "summary.json").exists()]
     n_workers = workers or os.cpu_count() or 1
-    tasks = plan_tasks(pending, n_workers, batch_size)
+    tasks = plan_tasks(pending, n_workers, batch_size, keep_series)
     bar = _Progress(len(pending), progress)
     by_id = {r.id: r for r, _c in resolved}
 
