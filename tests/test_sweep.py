@@ -173,3 +173,48 @@ def test_bad_spec_exits_2_naming_the_key(tmp_path, capsys, text, named):
     err = capsys.readouterr().err
     assert named in err and "Traceback" not in err and len(err.strip().splitlines()) == 1
     assert not (out / "results.csv").exists()
+
+
+def _pending(n, **kwargs):
+    from slipmj.run import resolve_run
+    from slipmj.sweep import RunSpec
+
+    config = resolve_run("paper-case1", t_end=1.0, **kwargs)
+    return [(RunSpec(f"r{i}", i, "paper-case1", None, 1.0, {}, "spec"), config) for i in range(n)]
+
+
+def test_batches_are_one_per_worker_by_default(monkeypatch):
+    from slipmj.sweep import run as sweep_run
+
+    sizes = [len(t) for t in sweep_run.plan_tasks(_pending(100), workers=2)]
+    assert sizes == [50, 50]
+    # too few runs per worker for a batch to pay: one run per task
+    assert [len(t) for t in sweep_run.plan_tasks(_pending(6), workers=2)] == [1] * 6
+    # an explicit size; equal shares
+    assert [len(t) for t in sweep_run.plan_tasks(_pending(100), 2, batch_size=30)] == [25] * 4
+    # the memory cap: a 1 s run records 102 rows of 23 values (+ 24 telemetry with series)
+    monkeypatch.setattr(sweep_run, "MAX_BATCH_BYTES", 102 * 47 * 8 * 10)
+    assert [len(t) for t in sweep_run.plan_tasks(_pending(100), 2, keep_series=True)] == [10] * 10
+    # runs without a vectorised form (the fuzzy controller) run one per task
+    assert [len(t) for t in sweep_run.plan_tasks(_pending(5, controller="fuzzy"), 2)] == [1] * 5
+
+
+def test_rig_runs_batched_in_this_process_equal_single_runs(tmp_path):
+    spec = _spec(
+        tmp_path,
+        """\
+        [sweep]
+        scenario = "paper-case1"
+        t_end = 0.2
+        [grid]
+        "params.contact.friction" = [0.2, 0.3]
+        "control.mode" = ["none", "bogie", "axle"]
+        """,
+    )
+    out = tmp_path / "out"
+    assert main(["sweep", str(spec), "--out", str(out), "--workers", "1", "--quiet"]) == 0
+    for run, row in zip(run_specs(load_spec(spec)), _rows(out), strict=True):
+        single = simulate(resolve(run), visual=False)
+        assert row["status"] == "ok"
+        assert float(row["omega_rail_end"]) == single.summary["omega_rail_end"]
+        assert float(row["energy.motor_work"]) == single.summary["energy"]["motor_work"]
