@@ -1,14 +1,22 @@
-"""Benchmark ``slipmj sweep``: a mu x mechanism grid of main-job runs on the rig, against the
-same runs one by one in this process.
+"""Benchmark ``slipmj sweep``: a mu x mechanism grid of main-job runs against the same runs one
+by one in this process, and against one run per worker task.
 
-The sweep (``--mu`` friction values x the four mechanisms none/vehicle/bogie/axle, paper-case1,
-``--t-end`` s, ``--workers`` local processes, batches via mujoco.batch) is timed whole, from
-the spec to results.parquet. One-by-one is ``slipmj.run.simulate`` of the same configs
-without 3D poses; with ``--sample K`` only every K-th run is timed (before and after the
-sweep, so both see the same machine load) and the total is extrapolated -- the script says
-so. Peak memory: the largest resident set of this process and of any worker.
-``--reference N`` also times a sweep of N reference-model runs (mu grid, per-axle control).
-Run from the repository root: ``PYTHONPATH=. python benchmarks/bench_sweep.py``.
+The grid: ``--runs`` runs = runs/4 friction values (0.1-0.4) x the four mechanisms
+none/vehicle/bogie/axle of paper-case1 (paper-fuzzy), ``--t-end`` s each, on ``--model``
+(rig or reference). Timed whole, from the spec to results.parquet, with ``--workers`` local
+processes:
+
+- the sweep as shipped (batches: one per worker by default, ``--batch-size N`` to force);
+- with ``--per-run`` also the same sweep with one run per task (``--batch-size 1``): what a
+  process pool alone gives;
+- one by one: :func:`slipmj.run.simulate` of the same configs in this process; with
+  ``--sample K`` only every K-th run is timed (half before, half after the sweeps, so both
+  see the same machine load) and the total is extrapolated -- the script says so.
+
+Peak memory: the largest resident set of this process and of any worker. ``--full`` is the
+issue's acceptance case: 100 rig runs of 200 s (sample 10), then 1000 reference runs of
+200 s. Run from the repository root: ``PYTHONPATH=. python benchmarks/bench_sweep.py``
+(default: a short case, 40 runs of 10 s, minutes on 2 cores).
 """
 
 from __future__ import annotations
@@ -28,72 +36,84 @@ from slipmj.sweep.spec import resolve
 MODES = ["none", "vehicle", "bogie", "axle"]
 
 
-def spec_text(mu: list[float], t_end: float, model: str, modes: list[str]) -> str:
+def spec_text(mu: list[float], t_end: float, model: str) -> str:
     return (
         f'[sweep]\nscenario = "paper-case1"\nmodel = "{model}"\nt_end = {t_end}\n[grid]\n'
-        f'"params.contact.friction" = {mu}\n"control.mode" = {modes}\n'
+        f'"params.contact.friction" = {mu}\n"control.mode" = {MODES}\n'
     ).replace("'", '"')
 
 
-def one_by_one(runs, sample: int) -> tuple[float, int]:
-    """(seconds for the timed runs, how many) of simulate() on every sample-th run."""
-    picked = runs[::sample]
+def one_by_one(runs) -> float:
+    """Seconds for simulate() of these runs in this process."""
     t0 = time.perf_counter()
-    for r in picked:
+    for r in runs:
         simulate(resolve(r), visual=False)
-    return time.perf_counter() - t0, len(picked)
+    return time.perf_counter() - t0
+
+
+def timed_sweep(spec: Path, out: Path, workers: int, batch_size: int | None) -> tuple[float, dict]:
+    t0 = time.perf_counter()
+    info = run_sweep(spec, out, workers=workers, progress=False, batch_size=batch_size)
+    return time.perf_counter() - t0, info
+
+
+def bench(model: str, n_runs: int, t_end: float, workers: int, sample: int, args) -> None:
+    k = max(1, n_runs // len(MODES))
+    mu = [round(float(x), 6) for x in np.linspace(0.1, 0.4, k)]
+    with tempfile.TemporaryDirectory() as tmp:
+        spec = Path(tmp) / "mu.toml"
+        spec.write_text(spec_text(mu, t_end, model))
+        runs = run_specs(load_spec(spec))
+        n = len(runs)
+        print(f"\n{n} {model} runs of {t_end:g} s (paper-case1, {k} mu x {len(MODES)} mechanisms)")
+        first, second = runs[::sample][::2], runs[::sample][1::2]
+        a = one_by_one(first)
+        sweep, info = timed_sweep(spec, Path(tmp) / "out", workers, args.batch_size)
+        print(
+            f"  sweep, batches ({args.batch_size or 'one per worker'}): {sweep:.1f} s "
+            f"with {workers} workers ({info['counts']})"
+        )
+        per_run = None
+        if args.per_run:
+            per_run, _ = timed_sweep(spec, Path(tmp) / "per-run", workers, 1)
+            print(f"  sweep, one run per task: {per_run:.1f} s")
+        b = one_by_one(second)
+        timed = len(first) + len(second)
+        serial = (a + b) / timed * n
+        est = "" if sample == 1 else f" (extrapolated from {timed} runs timed)"
+        print(f"  one by one in this process: {(a + b) / timed:.2f} s/run -> {serial:.1f} s{est}")
+        print(f"  ratio one-by-one / sweep: {serial / sweep:.2f}x")
+        if per_run is not None:
+            print(
+                f"  ratio one-by-one / per-run tasks: {serial / per_run:.2f}x; "
+                f"per-run tasks / batches: {per_run / sweep:.2f}x"
+            )
+    rss_self = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+    rss_child = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024
+    print(
+        f"  peak resident memory: this process {rss_self:.0f} MB, largest worker "
+        f"{rss_child:.0f} MB, bound {rss_self + workers * rss_child:.0f} MB"
+    )
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--mu", type=int, default=25, help="friction values (x 4 mechanisms)")
-    ap.add_argument("--t-end", type=float, default=200.0, help="simulated time per run [s]")
+    ap.add_argument("--runs", type=int, default=40, help="runs (a multiple of 4)")
+    ap.add_argument("--t-end", type=float, default=10.0, help="simulated time per run [s]")
+    ap.add_argument("--model", choices=("rig", "reference"), default="rig")
     ap.add_argument("--workers", type=int, default=2, help="local worker processes")
-    ap.add_argument("--sample", type=int, default=10, help="time every K-th run one by one")
-    ap.add_argument("--reference", type=int, default=0, help="also N reference-model runs")
-    ap.add_argument("--batch-size", type=int, default=1, help="runs per mujoco.batch batch")
+    ap.add_argument("--sample", type=int, default=4, help="time every K-th run one by one")
+    ap.add_argument("--batch-size", type=int, default=None, help="default: one per worker")
+    ap.add_argument("--per-run", action="store_true", help="also one run per worker task")
+    ap.add_argument("--reference", type=int, default=0, help="then N reference-model runs")
+    ap.add_argument("--full", action="store_true", help="the acceptance case (see above)")
     args = ap.parse_args()
-    mu = [round(float(x), 4) for x in np.linspace(0.1, 0.4, args.mu)]
-    with tempfile.TemporaryDirectory() as tmp:
-        spec = Path(tmp) / "mu.toml"
-        spec.write_text(spec_text(mu, args.t_end, "rig", MODES))
-        runs = run_specs(load_spec(spec))
-        n = len(runs)
-        print(f"{n} rig runs of {args.t_end} s (paper-case1, {args.mu} mu x {len(MODES)} modes)")
-        a, ka = one_by_one(runs, args.sample)
-        t0 = time.perf_counter()
-        info = run_sweep(
-            spec,
-            Path(tmp) / "out",
-            workers=args.workers,
-            progress=False,
-            batch_size=args.batch_size,
-        )
-        sweep = time.perf_counter() - t0
-        b, kb = one_by_one(runs[args.sample // 2 :], args.sample)
-        per_run = (a + b) / (ka + kb)
-        serial = per_run * n
-        rss_self = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
-        rss_child = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024
-        print(
-            f"sweep: {sweep:.1f} s with {args.workers} workers, batches of up to "
-            f"{args.batch_size} ({info['counts']})"
-        )
-        est = "" if args.sample == 1 else f" (estimated from {ka + kb} runs timed)"
-        print(f"one by one: {per_run:.2f} s/run -> {serial:.1f} s for {n} runs{est}")
-        print(f"speed-up sweep vs one by one: {serial / sweep:.2f}x  (target >= 4)")
-        print(
-            f"peak resident memory: this process {rss_self:.0f} MB, largest worker "
-            f"{rss_child:.0f} MB, bound {rss_self + args.workers * rss_child:.0f} MB"
-        )
-        if args.reference:
-            k = max(1, args.reference // 4)
-            ref_mu = [round(float(x), 6) for x in np.linspace(0.1, 0.4, k)]
-            spec.write_text(spec_text(ref_mu, args.t_end, "reference", MODES))
-            m = len(run_specs(load_spec(spec)))
-            t0 = time.perf_counter()
-            run_sweep(spec, Path(tmp) / "ref", workers=args.workers, progress=False)
-            print(f"{m} reference runs of {args.t_end} s: {time.perf_counter() - t0:.1f} s")
+    if args.full:
+        args.runs, args.t_end, args.model, args.sample = 100, 200.0, "rig", 10
+        args.reference = args.reference or 1000
+    bench(args.model, args.runs, args.t_end, args.workers, args.sample, args)
+    if args.reference:
+        bench("reference", args.reference, args.t_end, args.workers, max(args.sample, 25), args)
 
 
 if __name__ == "__main__":

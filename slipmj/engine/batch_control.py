@@ -33,7 +33,12 @@ class VectorSurface:
         self.r0, self.r1 = float(rg[0]), float(rg[-1])
         self.ie = (self.ne - 1) / (self.e1 - self.e0)
         self.ir = (self.nr - 1) / (self.r1 - self.r0)
-        self.z = np.asarray(surface.values, dtype=float).ravel()
+        z = np.asarray(surface.values, dtype=float).ravel()
+        self.z = z
+        # the four corners of each cell k = i nr + j: (z[k], z[k + nr], z[k + 1], z[k + nr + 1])
+        nr = self.nr
+        cells = np.arange(z.size - nr - 1)
+        self.corners = np.stack([z[cells], z[cells + nr], z[cells + 1], z[cells + nr + 1]], axis=1)
 
     def __call__(self, error: np.ndarray, rate: np.ndarray) -> np.ndarray:
         fe = (error - self.e0) * self.ie
@@ -48,10 +53,8 @@ class VectorSurface:
         np.minimum(j, self.nr - 2, out=j)
         ae = fe - i
         ar = fr - j
-        z, nr = self.z, self.nr
-        k = i * nr + j
-        z00, z10 = z[k], z[k + nr]
-        z01, z11 = z[k + 1], z[k + nr + 1]
+        c = self.corners[i * self.nr + j]  # one gather: (..., 4)
+        z00, z10, z01, z11 = c[..., 0], c[..., 1], c[..., 2], c[..., 3]
         lo = z00 + (z10 - z00) * ae
         hi = z01 + (z11 - z01) * ae
         return lo + (hi - lo) * ar
@@ -101,6 +104,7 @@ class VectorSlipController:
                     self.members[b, i, list(group)] = True
         self.controlled = self.members.any(axis=2)
         self.any_control = bool(self.controlled.any())
+        self.row4 = 4 * np.arange(n)[:, None]
         self.sign = col([1.0 if k["least_slip"] else -1.0 for k in consts])[:, :, None]
         self.torque = np.array([c.torque for c in controllers], dtype=float)
         self.creepage = np.zeros((n, 4))
@@ -140,8 +144,9 @@ class VectorSlipController:
         # each axle's driver: the first extreme creepage of its group
         key = np.where(self.members, (self.sign * xi[:, None, :]), np.inf)
         k = key.argmin(axis=2)
-        ek = np.take_along_axis(e, k, axis=1)
-        rk = np.take_along_axis(self.slip_rate, k, axis=1)
+        k4 = k + self.row4  # flat index of each axle's driver
+        ek = e.reshape(-1)[k4]
+        rk = self.slip_rate.reshape(-1)[k4]
         u = self.surface(ek, rk * self.inv_rs)  # type: ignore[misc]
         x = self.torque + self.step * u
         x = np.where(x < self.lo, self.lo, np.where(x > self.hi, self.hi, x))
