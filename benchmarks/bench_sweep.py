@@ -43,18 +43,26 @@ def spec_text(mu: list[float], t_end: float, model: str) -> str:
     ).replace("'", '"')
 
 
-def one_by_one(runs) -> float:
-    """Seconds for simulate() of these runs in this process."""
-    t0 = time.perf_counter()
+def _cpu() -> float:
+    """CPU seconds of this process and its finished children (the sweep's workers)."""
+    s = resource.getrusage(resource.RUSAGE_SELF)
+    c = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return s.ru_utime + s.ru_stime + c.ru_utime + c.ru_stime
+
+
+def one_by_one(runs) -> tuple[float, float]:
+    """(wall, CPU) seconds for simulate() of these runs in this process."""
+    t0, c0 = time.perf_counter(), _cpu()
     for r in runs:
         simulate(resolve(r), visual=False)
-    return time.perf_counter() - t0
+    return time.perf_counter() - t0, _cpu() - c0
 
 
-def timed_sweep(spec: Path, out: Path, workers: int, batch_size: int | None) -> tuple[float, dict]:
-    t0 = time.perf_counter()
+def timed_sweep(spec: Path, out: Path, workers: int, batch_size: int | None):
+    """(wall, CPU of this process and the workers, info) of one sweep."""
+    t0, c0 = time.perf_counter(), _cpu()
     info = run_sweep(spec, out, workers=workers, progress=False, batch_size=batch_size)
-    return time.perf_counter() - t0, info
+    return time.perf_counter() - t0, _cpu() - c0, info
 
 
 def bench(model: str, n_runs: int, t_end: float, workers: int, sample: int, args) -> None:
@@ -67,26 +75,35 @@ def bench(model: str, n_runs: int, t_end: float, workers: int, sample: int, args
         n = len(runs)
         print(f"\n{n} {model} runs of {t_end:g} s (paper-case1, {k} mu x {len(MODES)} mechanisms)")
         first, second = runs[::sample][::2], runs[::sample][1::2]
-        a = one_by_one(first)
-        sweep, info = timed_sweep(spec, Path(tmp) / "out", workers, args.batch_size)
+        a, ca = one_by_one(first)
+        sweep, cpu, info = timed_sweep(spec, Path(tmp) / "out", workers, args.batch_size)
         print(
-            f"  sweep, batches ({args.batch_size or 'one per worker'}): {sweep:.1f} s "
-            f"with {workers} workers ({info['counts']})"
+            f"  sweep, batches ({args.batch_size or 'one per worker'}): {sweep:.1f} s wall, "
+            f"{cpu:.1f} s CPU, {workers} workers ({info['counts']})"
         )
         per_run = None
         if args.per_run:
-            per_run, _ = timed_sweep(spec, Path(tmp) / "per-run", workers, 1)
-            print(f"  sweep, one run per task: {per_run:.1f} s")
-        b = one_by_one(second)
+            per_run, cpu_pr, _ = timed_sweep(spec, Path(tmp) / "per-run", workers, 1)
+            print(f"  sweep, one run per task: {per_run:.1f} s wall, {cpu_pr:.1f} s CPU")
+        b, cb = one_by_one(second)
         timed = len(first) + len(second)
-        serial = (a + b) / timed * n
+        serial, serial_cpu = (a + b) / timed * n, (ca + cb) / timed * n
         est = "" if sample == 1 else f" (extrapolated from {timed} runs timed)"
-        print(f"  one by one in this process: {(a + b) / timed:.2f} s/run -> {serial:.1f} s{est}")
-        print(f"  ratio one-by-one / sweep: {serial / sweep:.2f}x")
+        print(
+            f"  one by one in this process: {(a + b) / timed:.2f} s/run -> {serial:.1f} s wall, "
+            f"{serial_cpu:.1f} s CPU{est}"
+        )
+        print(f"  ratio one-by-one / sweep: {serial / sweep:.2f}x wall")
+        # on a machine with nothing else running, the workers' CPU divides over the cores
+        print(
+            f"  CPU ratio one-by-one / sweep: {serial_cpu / cpu:.2f}x; with {workers} idle "
+            f"cores the sweep's wall would be ~{cpu / workers:.0f} s, "
+            f"{serial_cpu / (cpu / workers):.2f}x one by one"
+        )
         if per_run is not None:
             print(
-                f"  ratio one-by-one / per-run tasks: {serial / per_run:.2f}x; "
-                f"per-run tasks / batches: {per_run / sweep:.2f}x"
+                f"  ratio one-by-one / per-run tasks: {serial / per_run:.2f}x wall; "
+                f"per-run tasks / batches: {per_run / sweep:.2f}x wall, {cpu_pr / cpu:.2f}x CPU"
             )
     rss_self = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     rss_child = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024

@@ -8,12 +8,20 @@ of it by scipy.optimize.brentq.
 
 from __future__ import annotations
 
+import functools
+import math
+import sys
 from collections.abc import Callable, Sequence
 
 import numpy as np
 
 from slipmj.contact.coefficients import contact_coefficients
-from slipmj.contact.laws import MIN_ROLLING_SPEED, ContactCoefficients, effective_friction
+from slipmj.contact.laws import (
+    MIN_ROLLING_SPEED,
+    ContactCoefficients,
+    contact_arrays,
+    effective_friction,
+)
 from slipmj.params import RigParameters
 
 PEAK_FRACTION = 0.999
@@ -38,7 +46,42 @@ def creepage_at_force_fraction(
     The maximum: the best point of a log scan, refined by a bounded minimisation between its
     neighbours (a saturating law's plateau is its maximum). The creepage: brentq between the
     scan points that bracket ``fraction`` x maximum.
+
+    A shipped law (one with a vectorised form: a pure function of its arguments) is
+    answered from a cache, so runs of a sweep that share a contact ask each question once.
     """
+    if hasattr(law, "vectorized"):
+        try:
+            return _cached(law, fraction, rolling_speed, normal_load, friction, contact)
+        except TypeError:  # an unhashable argument: no cache
+            pass
+    return _creepage_at_force_fraction(law, fraction, rolling_speed, normal_load, friction, contact)
+
+
+def _finite_or_inf(f: float) -> float:
+    """np.nan_to_num(f, nan=-inf) for a float, without its ~8 us per call."""
+    if f != f:
+        return -math.inf
+    if f == math.inf:
+        return sys.float_info.max
+    if f == -math.inf:
+        return -sys.float_info.max
+    return f
+
+
+@functools.lru_cache(maxsize=8192)
+def _cached(law, fraction, rolling_speed, normal_load, friction, contact) -> float:
+    return _creepage_at_force_fraction(law, fraction, rolling_speed, normal_load, friction, contact)
+
+
+def _creepage_at_force_fraction(
+    law: Callable,
+    fraction: float,
+    rolling_speed: float,
+    normal_load: float,
+    friction: float,
+    contact: ContactCoefficients,
+) -> float:
     # scipy.optimize is imported here, not at module import: it costs ~0.25 s of start-up
     # (issue 14) and only these queries need it
     from scipy.optimize import brentq, minimize_scalar
@@ -49,13 +92,16 @@ def creepage_at_force_fraction(
         return law(xi * v, v, normal_load, friction, contact)[0]
 
     # a user's law may be undefined (NaN) somewhere, e.g. in gross slip: skip those points
-    forces = np.array([force(x) for x in _SCAN])
+    if hasattr(law, "vectorized"):  # the same values (tests/test_batch_laws.py), one call
+        forces = law.vectorized(_SCAN * v, v, normal_load, friction, contact_arrays(contact))[0]
+    else:
+        forces = np.array([force(x) for x in _SCAN])
     forces[~np.isfinite(forces)] = -np.inf
     i = int(np.argmax(forces))
     peak, x_peak = float(forces[i]), float(_SCAN[i])
     if 0 < i < len(_SCAN) - 1:
         best = minimize_scalar(
-            lambda s: -np.nan_to_num(force(float(np.exp(s))), nan=-np.inf),
+            lambda s: -_finite_or_inf(force(float(np.exp(s)))),
             bounds=(np.log(_SCAN[i - 1]), np.log(_SCAN[i + 1])),
             method="bounded",
             options={"xatol": 1e-10},
