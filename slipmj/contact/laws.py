@@ -237,6 +237,12 @@ def _libm(fn, x, *more) -> np.ndarray:
     pow/exp/arctan differ from libm by an ulp in ~5 % of values (which would make a batch
     differ from its single runs); ~50 ns an element."""
     x = np.asarray(x, float)
+    if x.size > 1 and all(np.ndim(a) == 0 for a in more):
+        # one value everywhere (a reference batch's loads): one call; x0 != 0 so that equal
+        # values have equal bits (no signed zeros)
+        x0 = float(x.flat[0])
+        if x0 != 0.0 and bool((x == x0).all()):
+            return np.full(x.shape, fn(x0, *(float(a) for a in more)))
     args = [
         itertools.repeat(float(a))
         if np.ndim(a) == 0
