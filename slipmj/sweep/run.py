@@ -231,7 +231,8 @@ def run_sweep(
 ) -> dict[str, Any]:
     """Run (or resume) the sweep of ``spec_path`` into ``out``; returns counts and paths.
 
-    workers: local processes (default: the CPU count; 1 runs in this process);
+    workers: local processes (default: the CPU count; 1 runs in this process); with a
+    scheduler, the workers to plan batches for (default: the cluster's worker threads);
     scheduler: a Dask scheduler address (tcp://HOST:PORT) instead of local processes;
     batch_size: most runs per batch (None: one batch per worker, see :func:`plan_tasks`).
     """
@@ -247,16 +248,6 @@ def run_sweep(
         raise InputError("--out", "out", str(out), "a folder (new, or a sweep's to resume)")
     (out / "runs").mkdir(parents=True, exist_ok=True)
     pending = [(r, c) for r, c in resolved if not (out / "runs" / r.id / "summary.json").exists()]
-    n_workers = workers or os.cpu_count() or 1
-    tasks = plan_tasks(pending, n_workers, batch_size, keep_series)
-    bar = _Progress(len(pending), progress)
-    by_id = {r.id: r for r, _c in resolved}
-
-    def finished(rows: list[dict[str, Any]]) -> None:
-        for row in rows:
-            _write_run(out / "runs" / row["id"], by_id[row["id"]], row)
-        bar.add(len(rows))
-
     client = None
     if scheduler is not None:
         from dask.distributed import Client  # lazy: only a cluster sweep needs it
@@ -266,6 +257,20 @@ def run_sweep(
         except OSError as exc:
             allowed = f"a reachable Dask scheduler, tcp://HOST:PORT ({exc})"
             raise InputError("--scheduler", "scheduler", scheduler, allowed) from None
+    # one batch per worker: local processes, or the cluster's worker threads
+    n_workers = workers or os.cpu_count() or 1
+    if client is not None and workers is None:
+        n_workers = max(1, sum(client.nthreads().values()))
+    tasks = plan_tasks(pending, n_workers, batch_size, keep_series)
+    bar = _Progress(len(pending), progress)
+    by_id = {r.id: r for r, _c in resolved}
+
+    def finished(rows: list[dict[str, Any]]) -> None:
+        for row in rows:
+            _write_run(out / "runs" / row["id"], by_id[row["id"]], row)
+        bar.add(len(rows))
+
+    if client is not None:
         executor: Executor | None = client.get_executor()
     elif n_workers > 1 and len(tasks) > 1:
         import multiprocessing
