@@ -87,3 +87,27 @@ def test_what_cannot_share_a_batch():
     assert not can_batch([a, resolve_run("paper-case1", t_end=1.0, motor="rated")])
     with pytest.raises(ValueError, match="cannot share"):
         simulate_batch([a, resolve_run("paper-case1", t_end=2.0)])
+
+
+def test_vectorised_slip_target_schedule_equals_the_scalar_lookup():
+    from slipmj.control.controller_settings import interp_clamped, slip_schedule
+    from slipmj.engine.batch_control import VectorSchedule
+
+    rng = np.random.default_rng(3)
+    tables = []
+    for n in (2, 5, 24):  # rows of different lengths share one padded table
+        v = np.sort(rng.uniform(0.05, 30.0, n))
+        tables.append(
+            slip_schedule([(v * (1 + 0.1 * i), rng.uniform(1e-3, 5e-3, n)) for i in range(4)])
+        )
+    schedules = [tables[0], None, tables[1], tables[2]]
+    sched = VectorSchedule(schedules)
+    speeds = rng.uniform(0.0, 40.0, (3, 4))
+    speeds[0, 0] = tables[0][0][0][1]  # exactly on a node
+    speeds[1, 1] = 0.01  # below the first speed, above the last: clamped
+    speeds[2, 2] = 1e3
+    got = sched(speeds)
+    for row, b in enumerate(sched.sims):
+        for i in range(4):
+            # the same bisection interval and arithmetic: equal to the last bit
+            assert got[row, i] == interp_clamped(speeds[row, i], *schedules[b][i])

@@ -9,7 +9,7 @@ axles (the scalar loop's strict comparisons in axle order pick the first one too
 surface evaluation over all B x 4 axles (axles of one group get the same inputs, so the same
 output). The operations are the scalar ones in the same order, so each simulation's commands
 equal its single run's (tests/test_batch.py). A slip-target schedule (a law whose peak moves
-with speed) is interpolated per simulation with the scalar helper.
+with speed) is looked up for all scheduled simulations at once (:class:`VectorSchedule`).
 """
 
 from __future__ import annotations
@@ -18,7 +18,6 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from slipmj.control.controller_settings import interp_clamped
 from slipmj.control.mechanisms import SlipController
 
 
@@ -60,6 +59,37 @@ class VectorSurface:
         return lo + (hi - lo) * ar
 
 
+class VectorSchedule:
+    """The slip-target schedules of the simulations that have one, evaluated together:
+    :func:`slipmj.control.controller_settings.interp_clamped` over arrays (the bisection's
+    interval is the last speed <= v; the same interpolation arithmetic)."""
+
+    def __init__(self, schedules: Sequence) -> None:
+        self.sims = np.array([b for b, s in enumerate(schedules) if s is not None])
+        rows = [schedules[b][i] for b in self.sims for i in range(4)]
+        width = max(len(v) for v, _x in rows)
+        self.speeds = np.full((len(rows), width), np.inf)  # padded: never <= a speed
+        self.values = np.zeros((len(rows), width))
+        for k, (v, x) in enumerate(rows):
+            self.speeds[k, : len(v)] = v
+            self.values[k, : len(x)] = x
+        self.last = np.array([len(v) - 1 for v, _x in rows])
+        self.rows = np.arange(len(rows))
+
+    def __call__(self, speed: np.ndarray) -> np.ndarray:
+        """Targets (n, 4) at rail surface speeds ``speed`` (n, 4) [m/s] of the scheduled sims."""
+        v = speed.reshape(-1)
+        s, x, rows, last = self.speeds, self.values, self.rows, self.last
+        lo = (s <= v[:, None]).sum(axis=1) - 1
+        np.clip(lo, 0, last - 1, out=lo)
+        s0, s1 = s[rows, lo], s[rows, lo + 1]
+        x0, x1 = x[rows, lo], x[rows, lo + 1]
+        out = x0 + (v - s0) / (s1 - s0) * (x1 - x0)
+        out = np.where(v >= s[rows, last], x[rows, last], out)
+        out = np.where(v <= s[:, 0], x[:, 0], out)
+        return out.reshape(speed.shape)
+
+
 class VectorSlipController:
     """B :class:`SlipController` s (any modes and selections, one compiled surface),
     stepped together.
@@ -95,6 +125,8 @@ class VectorSlipController:
         self.ixs = np.array([k["inv_slip_target"] for k in consts], dtype=float)
         self.schedules = [k["slip_target_schedule"] for k in consts]
         self.any_schedule = any(s is not None for s in self.schedules)
+        if self.any_schedule:
+            self.schedule = VectorSchedule(self.schedules)
         # members[b, i, j]: axle j is in axle i's group (sim b); sign: +1 least-slip (argmin
         # of xi), -1 largest-slip (argmin of -xi: the same comparisons, negated exactly)
         self.members = np.zeros((n, 4, 4), dtype=bool)
@@ -115,13 +147,11 @@ class VectorSlipController:
         self.primed = False
 
     def _targets(self, omega_rail: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        xs, ixs, rr = self.xs.copy(), self.ixs.copy(), self.rr
-        for b, sch in enumerate(self.schedules):
-            if sch is not None:
-                w5 = float(omega_rail[b])
-                x = [interp_clamped(abs(rr[b, i] * w5), *sch[i]) for i in range(4)]
-                xs[b] = x
-                ixs[b] = [1.0 / v for v in x]
+        xs, ixs = self.xs.copy(), self.ixs.copy()
+        sims = self.schedule.sims
+        x = self.schedule(np.abs(self.rr[sims] * omega_rail[sims, None]))
+        xs[sims] = x
+        ixs[sims] = 1.0 / x
         self.ixs = ixs
         return xs, ixs
 

@@ -37,8 +37,9 @@ MAX_BATCH = 1000
 """Most runs in one batch, whatever their length."""
 
 MIN_BATCH = 4
-"""Fewest runs worth a batch when the size is chosen automatically: below this, a batch's
-fixed cost per step (its numpy calls) is not shared widely enough to beat one run per task
+"""Fewest runs worth a batch when the size is chosen automatically: a batch's fixed cost per
+step (its ~150 numpy calls) must be shared. Measured per core under load (rig, CPU time):
+B = 4 about break-even with a single run's loop (1.1x), B = 8 1.9x, B = 16 2.8x
 (docs/performance.md)."""
 
 
@@ -79,6 +80,7 @@ def run_task(runs: list[RunSpec], keep_series: bool = False) -> list[dict[str, A
         try:
             batch = _simulate_batch([c for _r, c in configs], keep_series)
             results = {r.id: res for (r, _c), res in zip(configs, batch, strict=True)}
+            del batch  # each result is freed once written out below
         except Exception:  # find the run that fails: one by one below
             results = {}
     for r, c in configs:
