@@ -226,6 +226,10 @@ def _peak_force(law, v: float, load: float, mu: float, contact) -> float:
     """The law's largest force [N] over creepage 1e-7..1 at rolling speed v [m/s] (the scan
     of :func:`slipmj.contact.creepage_at_force_fraction`)."""
     grid = np.geomspace(1e-7, 1.0, 701)
+    if hasattr(law, "vectorized"):  # a shipped law: the same values in one call (~50x less)
+        from slipmj.contact.laws import contact_arrays
+
+        return float(law.vectorized(grid * v, v, load, mu, contact_arrays(contact))[0].max())
     return max(law(float(x) * v, v, load, mu, contact)[0] for x in grid)
 
 
