@@ -96,3 +96,17 @@ def test_what_cannot_share_a_reference_batch():
     a = resolve_run("paper-case1", model="reference", t_end=1.0)
     with pytest.raises(ValueError, match="cannot share"):
         simulate_reference_batch([a, resolve_run("paper-case1", model="reference", t_end=2.0)])
+
+
+def test_braking_and_conditions_stay_off_the_reference_batch():
+    # a brake demand (wheel-slide protection) and condition events (a law per axle) have no
+    # vectorised form here: those runs go the per-simulation way
+    for name, controller in (("braking-wsp", "fuzzy"), ("ramp-wet", "paper-fuzzy")):
+        cfg = resolve_run(name, model="reference", controller=controller, t_end=1.0)
+        assert reference_batch_key(cfg) is None
+    # ramp-wet's only obstacle is its condition events (it uses the paper's controller)
+    ramp = resolve_run("ramp-wet", model="reference", controller="paper-fuzzy", t_end=1.0)
+    plain = replace(ramp, scenario=replace(ramp.scenario, conditions=()))
+    assert reference_batch_key(plain) is not None
+    control = resolve_run("drop-axle2", model="reference", controller="paper-fuzzy", t_end=1.0)
+    assert reference_batch_key(control) is not None

@@ -8,8 +8,8 @@ inertias), initial state, controller and friction events, and its results equal 
 runs: the motor envelope, the ROS2 step (:func:`slipmj.reference.batch_step.ros2_step`), the
 energy sums; a run whose step crossed the adhesion peak is redone by its own plant's
 recursive half steps (scalar, rare). Controllers: ``paper-fuzzy`` in every mode (vectorised,
-:mod:`slipmj.engine.batch_control`) and no control; other controllers run one by one
-(:func:`reference_batch_key` says None).
+:mod:`slipmj.engine.batch_control`) and no control; other controllers, brake demands and
+condition events run one by one (:func:`reference_batch_key` says None).
 """
 
 from __future__ import annotations
@@ -37,6 +37,8 @@ def reference_batch_key(config) -> tuple | None:
         return None
     if not hasattr(config.creep_law, "vectorized"):
         return None
+    if getattr(sc, "conditions", None) or getattr(sc, "demand", None) is not None:
+        return None  # condition events (a law per axle) and brake demands: one by one
     if config.control.mode != "none" and config.control.controller != PAPER_FUZZY:
         return None
     return (
