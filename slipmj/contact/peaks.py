@@ -9,6 +9,8 @@ of it by scipy.optimize.brentq.
 from __future__ import annotations
 
 import dataclasses
+import functools
+import math
 import sys
 from collections.abc import Callable, Sequence
 from pathlib import Path
@@ -16,7 +18,12 @@ from pathlib import Path
 import numpy as np
 
 from slipmj.contact.coefficients import contact_coefficients
-from slipmj.contact.laws import MIN_ROLLING_SPEED, ContactCoefficients, effective_friction
+from slipmj.contact.laws import (
+    MIN_ROLLING_SPEED,
+    ContactCoefficients,
+    contact_arrays,
+    effective_friction,
+)
 from slipmj.diskcache import canonical, memo
 from slipmj.params import RigParameters
 
@@ -42,7 +49,42 @@ def creepage_at_force_fraction(
     The maximum: the best point of a log scan, refined by a bounded minimisation between its
     neighbours (a saturating law's plateau is its maximum). The creepage: brentq between the
     scan points that bracket ``fraction`` x maximum.
+
+    A shipped law (one with a vectorised form: a pure function of its arguments) is
+    answered from a cache, so runs of a sweep that share a contact ask each question once.
     """
+    if hasattr(law, "vectorized"):
+        try:
+            return _cached(law, fraction, rolling_speed, normal_load, friction, contact)
+        except TypeError:  # an unhashable argument: no cache
+            pass
+    return _creepage_at_force_fraction(law, fraction, rolling_speed, normal_load, friction, contact)
+
+
+def _finite_or_inf(f: float) -> float:
+    """np.nan_to_num(f, nan=-inf) for a float, without its ~8 us per call."""
+    if f != f:
+        return -math.inf
+    if f == math.inf:
+        return sys.float_info.max
+    if f == -math.inf:
+        return -sys.float_info.max
+    return f
+
+
+@functools.lru_cache(maxsize=8192)
+def _cached(law, fraction, rolling_speed, normal_load, friction, contact) -> float:
+    return _creepage_at_force_fraction(law, fraction, rolling_speed, normal_load, friction, contact)
+
+
+def _creepage_at_force_fraction(
+    law: Callable,
+    fraction: float,
+    rolling_speed: float,
+    normal_load: float,
+    friction: float,
+    contact: ContactCoefficients,
+) -> float:
     # scipy.optimize is imported here, not at module import: it costs ~0.25 s of start-up
     # (issue 14) and only these queries need it
     from scipy.optimize import brentq, minimize_scalar
@@ -53,13 +95,16 @@ def creepage_at_force_fraction(
         return law(xi * v, v, normal_load, friction, contact)[0]
 
     # a user's law may be undefined (NaN) somewhere, e.g. in gross slip: skip those points
-    forces = np.array([force(x) for x in _SCAN])
+    if hasattr(law, "vectorized"):  # the same values (tests/test_batch_laws.py), one call
+        forces = law.vectorized(_SCAN * v, v, normal_load, friction, contact_arrays(contact))[0]
+    else:
+        forces = np.array([force(x) for x in _SCAN])
     forces[~np.isfinite(forces)] = -np.inf
     i = int(np.argmax(forces))
     peak, x_peak = float(forces[i]), float(_SCAN[i])
     if 0 < i < len(_SCAN) - 1:
         best = minimize_scalar(
-            lambda s: -np.nan_to_num(force(float(np.exp(s))), nan=-np.inf),
+            lambda s: -_finite_or_inf(force(float(np.exp(s)))),
             bounds=(np.log(_SCAN[i - 1]), np.log(_SCAN[i + 1])),
             method="bounded",
             options={"xatol": 1e-10},
@@ -123,7 +168,7 @@ def _law_source(law: Callable) -> tuple[str, ...]:
         return ()
 
 
-def _cached(kind: str, params: RigParameters, law: Callable, args: tuple, compute: Callable):
+def _on_disk(kind: str, params: RigParameters, law: Callable, args: tuple, compute: Callable):
     """``compute()`` through the user cache (slipmj.diskcache) for a shipped law: these
     queries (scipy.optimize, ~1 s with its import) are most of a short run's start-up. The
     key holds the set's values, the law's class and fields, the arguments and the source of
@@ -141,7 +186,7 @@ def slip_targets(
     """Per axle, the creepage [1] where the force reaches ``fraction`` of its peak at the rail
     speed ``omega_rail`` [rad/s] (a slip controller's target, just under the adhesion peak)."""
     args = (float(fraction), float(omega_rail))
-    return _cached(
+    return _on_disk(
         "targets", params, law, args, lambda: _slip_targets(params, law, fraction, omega_rail)
     )
 
@@ -172,7 +217,7 @@ def peak_creepage_curve(
         return v.tolist(), axle_creepages(params, law, axle, PEAK_FRACTION, v, friction).tolist()
 
     args = (int(axle), float(friction), float(v_max))
-    v, xi = _cached("curve", params, law, args, compute)
+    v, xi = _on_disk("curve", params, law, args, compute)
     return np.asarray(v, dtype=float), np.asarray(xi, dtype=float)
 
 
@@ -183,7 +228,7 @@ def slip_target_schedule(
     the eq-56 rail speed (or ``omega_rail`` [rad/s] if higher), or None when the law's target
     does not move with speed (SHE: spread within 0.1 %)."""
     args = (float(fraction), float(omega_rail))
-    table = _cached(
+    table = _on_disk(
         "schedule",
         params,
         law,

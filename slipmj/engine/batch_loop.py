@@ -20,10 +20,22 @@ from slipmj.errors import SimulationDiverged
 from slipmj.plant import SNAPSHOT_WIDTH
 
 
+def _index(ids) -> slice | list[int]:
+    """Evenly spaced indices as a slice (a view into MuJoCo's arrays), else the list."""
+    ids = [int(i) for i in ids]
+    step = ids[1] - ids[0] if len(ids) > 1 else 1
+    if step > 0 and ids == list(range(ids[0], ids[-1] + 1, step)):
+        return slice(ids[0], ids[-1] + 1, step)
+    return ids
+
+
 class BatchRun:
     """The step loop of :func:`simulate_batch` (state and arrays of B simulations)."""
 
-    def __init__(self, configs, plants: list[RigPlant], controllers, nthread: int) -> None:
+    def __init__(
+        self, configs, plants: list[RigPlant], controllers, nthread: int, telemetry: bool = True
+    ) -> None:
+        self.want_telemetry = telemetry
         self.configs, self.plants = configs, plants
         p0 = plants[0]
         self.rig = p0.rig
@@ -34,13 +46,14 @@ class BatchRun:
         if any(m is not models[0] for m in models):
             self.batch.set_models(models)
         self.law = configs[0].creep_law
-        # one vectorised controller per (mode, selection) among the simulations; none: held
+        # one vectorised controller for every mode and selection (per compiled surface, in
+        # practice one); mode none: no controller, torques held
         parts: dict = {}
         for b, (c, cfg) in enumerate(zip(controllers, configs, strict=True)):
             if c is not None:
                 c = controllers[b] = c.controller  # OracleSampler -> its SlipController
                 c.reset(tuple(cfg.scenario.torque))
-                parts.setdefault((c.groups, c.selection, id(c.surface)), []).append(b)
+                parts.setdefault(id(c.surface) if c.groups else None, []).append(b)
         self.ctl = [
             (np.array(sims), VectorSlipController([controllers[b] for b in sims]))
             for sims in parts.values()
@@ -72,14 +85,17 @@ class BatchRun:
 
     # -- the loop ------------------------------------------------------------------------------
     def run(self) -> None:
+        from slipmj.run.metrics import friction_steps
+
         cfgs, rig, nb, h = self.configs, self.rig, self.nb, self.h
         c0 = cfgs[0]
         n_total, rec_every, ctl_every = c0.n_steps, c0.record_every, c0.control_every
         bt = self.batch
         qpos, qvel, qfrc = bt.bind("qpos"), bt.bind("qvel"), bt.bind("qfrc_applied")
         ctrl, sens = bt.bind("ctrl"), bt.bind("sensordata")
-        wd, kr = list(rig.wheel_dofs), rig.rail_dof
-        motors, sadr = list(rig.motor_ids), list(rig.normal_force_adr)
+        # views, not fancy-index copies, where the indices are evenly spaced (the rig's are)
+        wd, kr = _index(rig.wheel_dofs), rig.rail_dof
+        motors, sadr = _index(rig.motor_ids), _index(rig.normal_force_adr)
         bt.reset(keyframe=rig.home_key, stage=mujoco.mjtStage.mjSTAGE_NONE)
         for b, c in enumerate(cfgs):
             qvel[b, wd] = c.scenario.omega_wheel
@@ -94,22 +110,22 @@ class BatchRun:
         t = u.copy() if not self.limited else np.zeros((nb, 4))
         # events per simulation: step -> [(sim, axle, friction)]
         events: dict[int, list] = {}
-        for b, c in enumerate(cfgs):
-            for ev in c.scenario.events:
-                events.setdefault(int(round(ev.t / c.scenario.dt)), []).append(
-                    (b, ev.axle, ev.friction)
-                )
+        for b, c in enumerate(cfgs):  # a ramped event: its steps, as the single run's
+            for te, axle, mu in friction_steps(c):
+                events.setdefault(int(round(te / c.scenario.dt)), []).append((b, axle, mu))
         self.energy = np.zeros((nb, 3))
         acc = np.zeros((nb, 3))
         n_rec = n_total // rec_every + 2
-        self.rows = np.full((n_rec, nb, SNAPSHOT_WIDTH), np.nan)
+        # per simulation contiguous: each result's series are views of its block
+        self.rows = np.full((nb, n_rec, SNAPSHOT_WIDTH), np.nan)
         self.tele = None
-        if self.ctl:
-            self.tele = np.full((n_rec, nb, len(self.ctl[0][1].telemetry_names)), np.nan)
+        if self.ctl and self.want_telemetry:
+            self.tele = np.full((nb, n_rec, len(self.ctl[0][1].telemetry_names)), np.nan)
         self.n_rows = np.zeros(nb, dtype=int)
         self.steps = np.full(nb, n_total)
         self.status = ["ok"] * nb
         self.message = [""] * nb
+        self.exc: list = [None] * nb
         alive = np.ones(nb, dtype=bool)
         # law state at the start: as RigPlant.reset/_evaluate_now (no cache: first step evaluates)
         V = self.q * o5[:, None]
@@ -124,63 +140,73 @@ class BatchRun:
             u = self._sample(u, o, o5)
             self._record_tele(alive)
         chunk_start = np.zeros(nb, dtype=int)
+        q, r, bw, br = self.q, self.r, self.bw, self.br
+        law, mu, contacts, limited = self.law.vectorized, self.mu, self.contacts, self.limited
+        step, vel = bt.step, mujoco.mjtStage.mjSTAGE_VEL
+        ctl = bool(self.ctl)
+        acc0, acc1, acc2 = acc[:, 0], acc[:, 1], acc[:, 2]
         for k in range(n_total):
-            for b, axle, mu in events.get(k, ()):
-                self.mu[b, axle - 1] = mu
+            for b, axle, f in events.get(k, ()):
+                mu[b, axle - 1] = f
                 cache_ok[b] = False
             loads = sens[:, sadr]
-            V = self.q * o5[:, None]
-            w = self.r * o - V
-            hit = cache_ok & (np.abs(w - cx).sum(axis=1) <= 4e-12)
+            V = q * o5[:, None]
+            w = r * o - V
+            # the single run's cache test: sum |w - w_cached| <= 4e-12 and o5 unchanged
+            dw = np.abs(w - cx)
+            hit = (dw[:, 0] + dw[:, 1] + dw[:, 2] + dw[:, 3] <= 4e-12) & cache_ok
             hit &= np.abs(o5 - c5) <= 1e-12 * (1.0 + np.abs(o5))
             if hit.all():
                 F, D = cE, cH
             else:
-                F, D = self.law.vectorized(w, V, loads, self.mu, self.contacts)
-                F = np.where(hit[:, None], cE, F)
-                D = np.where(hit[:, None], cH, D)
-            if self.limited:
-                t = self._limit(u, o)
-            else:
-                t = u
+                F, D = law(w, V, loads, mu, contacts)
+                if hit.any():
+                    F = np.where(hit[:, None], cE, F)
+                    D = np.where(hit[:, None], cH, D)
+            t = self._limit(u, o) if limited else u
             ctrl[:, motors] = t
             G, p, p5, x, P, E, H = self._solve(o, o5, t, F, D, loads)
-            qfrc[:, wd] = -self.r * G
-            qG = self.q * G
+            qfrc[:, wd] = -r * G
+            qG = q * G
             qfrc[:, kr] = qG[:, 0] + qG[:, 1] + qG[:, 2] + qG[:, 3]
-            last_qpos[alive] = qpos[alive]
-            bt.step(stage=mujoco.mjtStage.mjSTAGE_VEL)
-            s = p.sum(axis=1) + p5
-            bad = alive & ~((-1e9 < s) & (s < 1e9))
+            np.copyto(last_qpos, qpos, where=alive[:, None])
+            step(stage=vel)
+            s = p[:, 0] + p[:, 1] + p[:, 2] + p[:, 3] + p5
+            # energy over the step, trapezoidal (RigPlant.advance's sums, in its order)
             tp = t * (o + p)
             gw = G * (w + x)
-            bp = self.bw * p * (o + p)
-            acc[:, 0] += tp[:, 0] + tp[:, 1] + tp[:, 2] + tp[:, 3]
-            acc[:, 1] += gw[:, 0] + gw[:, 1] + gw[:, 2] + gw[:, 3]
-            acc[:, 2] += self.br * p5 * (o5 + p5) + bp[:, 0] + bp[:, 1] + bp[:, 2] + bp[:, 3]
+            bp = bw * p * (o + p)
+            acc0 += tp[:, 0] + tp[:, 1] + tp[:, 2] + tp[:, 3]
+            acc1 += gw[:, 0] + gw[:, 1] + gw[:, 2] + gw[:, 3]
+            acc2 += br * p5 * (o5 + p5) + bp[:, 0] + bp[:, 1] + bp[:, 2] + bp[:, 3]
             cx, c5, cE, cH = x, p5, E, H
             cache_ok[:] = True
             o, o5 = qvel[:, wd].copy(), qvel[:, kr].copy()
             k1 = k + 1
             self.torque, self.law_state = t, [E, x, P]
             boundary = k1 % rec_every == 0 or k1 == n_total
-            ev_next = [b for b, _a, _m in events.get(k1, ())]
-            if bad.any():
+            ev_next = events.get(k1)
+            if not ((-1e9 < s) & (s < 1e9)).all():
+                bad = alive & ~((-1e9 < s) & (s < 1e9))
                 self._diverge(np.flatnonzero(bad), chunk_start, k1, o, o5)
                 alive &= ~bad
+                if not alive.any():
+                    break
             if boundary or ev_next:
-                fold = np.ones(nb, dtype=bool) if boundary else np.isin(np.arange(nb), ev_next)
+                # a diverged simulation's totals stop at its last whole chunk, as the single
+                # run's (its advance() raised before adding the chunk)
+                fold = alive.copy()
+                if not boundary:
+                    fold &= np.isin(np.arange(nb), [b for b, _a, _m in ev_next])  # type: ignore[union-attr]
                 self.energy[fold] += 0.5 * h * acc[fold]
                 acc[fold] = 0.0
                 chunk_start[fold] = k1
-            if self.ctl and k1 % ctl_every == 0 and k1 < n_total:
+            if ctl and k1 % ctl_every == 0 and k1 < n_total:
                 u = self._sample(u, o, o5)
             if boundary:
                 self._record(k1, o, o5, sens[:, sadr], alive)
-                if self.ctl:
+                if ctl:
                     self._record_tele(alive)
-            if not alive.any():
-                break
         self.ke1 = self._kinetic(last_qpos)
 
     def _limit(self, u: np.ndarray, o: np.ndarray) -> np.ndarray:
@@ -231,7 +257,7 @@ class BatchRun:
         )
         idx = self.n_rows
         sims = np.flatnonzero(alive)
-        self.rows[idx[sims], sims] = row[sims]
+        self.rows[sims, idx[sims]] = row[sims]
         self.n_rows[sims] += 1
 
     def _sample(self, u: np.ndarray, o: np.ndarray, o5: np.ndarray) -> np.ndarray:
@@ -242,10 +268,12 @@ class BatchRun:
         return u
 
     def _record_tele(self, alive) -> None:
+        if self.tele is None:
+            return
         for sims, ctl in self.ctl:
             live = sims[alive[sims]]
             tele = ctl.telemetry()[alive[sims]]
-            self.tele[self.n_rows[live] - 1, live] = tele
+            self.tele[live, self.n_rows[live] - 1] = tele
 
     def _diverge(self, sims, chunk_start, k1, o, o5) -> None:
         rec = self.configs[0].record_every
@@ -257,6 +285,7 @@ class BatchRun:
                 {"omega_wheel": [round(float(v), 6) for v in o[b]], "omega_rail": float(o5[b])},
             )
             self.status[b], self.message[b] = "diverged", str(exc)
+            self.exc[b] = exc
             self.steps[b] = chunk_start[b]
 
     def _kinetic(self, mass_qpos: np.ndarray) -> np.ndarray:
@@ -280,12 +309,13 @@ class BatchRun:
         from slipmj.run.simulate import _rows_to_series
 
         n = self.n_rows[b]
-        series = _rows_to_series(self.rows[:n, b].copy())
+        series = _rows_to_series(self.rows[b, :n])
         names: tuple[str, ...] = ()
-        if self.tele is not None and self.has_ctl[b]:
+        if self.has_ctl[b]:
             names = tuple(self.ctl[0][1].telemetry_names)
+        if self.tele is not None and self.has_ctl[b]:
             for j, name in enumerate(names):
-                series[f"control_{name}"] = self.tele[:n, b, j].copy()
+                series[f"control_{name}"] = self.tele[b, :n, j]
         pl = self.plants[b]
         energy = {
             "motor_work": float(self.energy[b, 0]),
