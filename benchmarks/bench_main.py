@@ -140,8 +140,11 @@ def breakdown(cfg, n: int, rounds: int) -> dict[str, float]:
         "advance, open loop": lambda: advance(False),
         "advance + controller": lambda: advance(True),
     }
-    best = {k: min(f() for _ in range(rounds)) for k, f in parts.items()}
-    return best
+    times: dict[str, list[float]] = {k: [] for k in parts}
+    for _ in range(rounds):  # the parts interleaved, so that a load change hits them alike
+        for k, f in parts.items():
+            times[k].append(f())
+    return {k: min(v) for k, v in times.items()}
 
 
 def startup(runs: int) -> dict[str, float]:
@@ -202,7 +205,7 @@ def main() -> None:
     print(f"ratio per round: {', '.join(f'{x[2] / x[0]:.2f}' for x in rows)}")
 
     if not args.no_breakdown:
-        b = breakdown(cfg, min(n, 20000), max(repeat, 1))
+        b = breakdown(cfg, min(n, 20000), max(repeat, 3))
         plant_py = b["advance, open loop"] - b["physics"] - b["law x4"]
         loop_share = loop - b["advance + controller"]
         items = [
@@ -210,7 +213,7 @@ def main() -> None:
             ("creep law, 4 calls", b["law x4"]),
             ("controller sample (OracleSampler, paper-fuzzy)", b["controller"]),
             ("plant Python: creep solve, prediction, energy, array I/O", plant_py),
-            ("run loop: records, snapshots, advance() per record", loop_share),
+            ("rest: run loop's records, snapshots (+ noise of separate timings)", loop_share),
         ]
         print("where a main-job step goes (us/step, best of rounds; parts measured apart):")
         for name, sec in items:
