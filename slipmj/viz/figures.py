@@ -181,6 +181,10 @@ def control_plot(result) -> Figure:
         # symlog: the start's 50 % creepage and the 1e-3 operating creepage on one axis
         ax1.set_yscale("symlog", linthresh=1e-3)
         target = _axle_series(s, "slip_target")
+        if target is not None and result.summary.get("braking"):
+            # a brake's controller sees the mirrored (traction) problem: its target's sign
+            # flips back to the braking creepage's
+            target = -target
         if target is not None:
             for i in range(4):
                 ax1.plot(t, target[:, i], color=f"C{i}", lw=0.8, ls="--", alpha=0.7)
