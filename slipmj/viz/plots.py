@@ -10,7 +10,7 @@ live stream), so the two cannot differ. Entities (times on ``sim_time``)::
     plots/speed/axle_<i>/rail_at_wheel omega_5 R_i / r_i: the no-creep wheel speed [rad/s]
     plots/creepage/axle_<i>            creepage [1]
     plots/creep_force/axle_<i>/force   creep force F_i [N]
-    plots/creep_force/axle_<i>/mu_n    adhesion limit mu_i N_i [N] (mu as the law uses it)
+    plots/creep_force/axle_<i>/mu_n    adhesion limit mu_i N_i [N] (mu as the law has it; sign of F)
     plots/normal_load/axle_<i>         N_i [N]
     plots/torque/axle_<i>              delivered motor torque [N m]
     plots/coupling_torque/axle_<i>     coupling torque S_i on disc i [N m] (compliant rig)
@@ -107,7 +107,12 @@ def plot_series(config, series_keys: Iterable[str]) -> list[PlotSeries]:
                 f"μN axle {n}",
                 lighter(c),
                 1.0,
-                lambda s, i=i: friction_series(config, s["t"])[:, i] * s["normal_load"][:, i],
+                # signed as F, so a braking wheel's limit is drawn beside its (negative) force
+                lambda s, i=i: (
+                    np.where(s["creep_force"][:, i] < 0.0, -1.0, 1.0)
+                    * friction_series(config, s["t"])[:, i]
+                    * s["normal_load"][:, i]
+                ),
             ),
             PlotSeries(
                 f"plots/normal_load/axle_{n}", f"N{n}", c, w, lambda s, i=i: s["normal_load"][:, i]
