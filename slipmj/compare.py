@@ -23,6 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
+from slipmj.compare_figures import write_figures
 from slipmj.errors import InputError
 
 SHIPPED = ("fuzzy", "pi", "peak-seeking", "paper-fuzzy")
@@ -45,6 +46,9 @@ COLUMNS = (
     "slip_energy",
     "torque_tv_mean",
     "wall_s",
+    "stopping_time",
+    "stopping_time_over_best",
+    "longest_lockup_max",
 )
 FIG_DT = 0.01  # [s] the overlay figures' sampling (the series are thinned to it)
 
@@ -95,6 +99,7 @@ def run_one(job: tuple) -> tuple[dict, dict]:
         "slip_energy": a["slip_energy"],
         "torque_tv_mean": float(np.mean(a["torque_total_variation_per_s"])),
         "wall_s": r.summary["wall_time_s"],
+        **_braking_row(r.summary.get("braking")),
     }
     s = r.series
     every = max(1, int(round(FIG_DT / cfg.scenario.record_dt)))
@@ -110,6 +115,42 @@ def run_one(job: tuple) -> tuple[dict, dict]:
         "axles": sorted({x for e in ev for x in e["axles"]}) or [1],
     }
     return row, fig
+
+
+def _braking_row(b: dict | None) -> dict:
+    """A braking run's stopping time [s], its ratio to the best achievable and the longest
+    lock-up [s] (slipmj.run.braking); empty for a traction run."""
+    if b is None:
+        return {}
+    return {
+        "stopping_time": b["stopping_time"],
+        "stopping_time_over_best": b["stopping_time_over_best"],
+        "longest_lockup_max": max(b["longest_lockup"]),
+    }
+
+
+def _braking_table(rows: list[dict]) -> list[str]:
+    """The braking runs' own table (stopping time, best achievable, lock-ups)."""
+    rows = [r for r in rows if "longest_lockup_max" in r]
+    if not rows:
+        return []
+    lines = [
+        "",
+        "Braking (wheel-slide protection): stopping time from the demand's start, its ratio to "
+        "the best achievable with the available adhesion (computed), longest lock-up.",
+        "",
+        "| scenario | controller | mechanism | stopping time [s] | / best | longest lock-up [s] |",
+        "|---|---|---|---|---|---|",
+    ]
+    for r in rows:
+        mech = r["mechanism"] + (f" ({r['selection']})" if r["selection"] else "")
+        vals = (r["stopping_time"], r["stopping_time_over_best"], r["longest_lockup_max"])
+        lines.append(
+            f"| {r['scenario']} | {r['controller']} | {mech} | "
+            + " | ".join(_fmt(v) for v in vals)
+            + " |"
+        )
+    return lines
 
 
 def _fmt(x) -> str:
@@ -156,43 +197,8 @@ def write_table(rows: list[dict], out: Path) -> None:
             + " | ".join(_fmt(v) for v in vals)
             + " |"
         )
+    lines += _braking_table(rows)
     (out / "comparison.md").write_text("\n".join(lines) + "\n")
-
-
-def write_figures(
-    figs: dict[str, list[tuple[str, dict]]], out: Path, model: str = "reference"
-) -> list[Path]:
-    """One PNG per scenario: rail speed, slip velocity and torque of the first disturbed
-    axle, every controller overlaid."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    (out / "figures").mkdir(exist_ok=True)
-    paths = []
-    for scenario, items in sorted(figs.items()):
-        fig, ax = plt.subplots(3, 1, figsize=(9, 8), sharex=True)
-        axle = items[0][1]["axles"][0]
-        for name, d in items:
-            ax[0].plot(d["t"], d["omega_rail"], label=name, lw=1)
-            ax[1].plot(d["t"], d["slip"][:, axle - 1], label=name, lw=1)
-            ax[2].plot(d["t"], d["torque"][:, axle - 1], label=name, lw=1)
-        ax[0].set_ylabel("rail speed ω5 [rad/s]")
-        ax[1].set_ylabel(f"slip velocity, axle {axle} [m/s]")
-        ax[1].set_ylim(-0.5, 2.0)
-        ax[2].set_ylabel(f"torque, axle {axle} [N·m]")
-        ax[2].set_xlabel("t [s]")
-        ax[0].legend(loc="lower right", fontsize=8)
-        ax[0].set_title(f"{scenario}: controllers per axle ({model} model)")
-        for a in ax:
-            a.grid(alpha=0.3)
-        fig.tight_layout()
-        path = out / "figures" / f"{scenario}.png"
-        fig.savefig(path, dpi=90)
-        plt.close(fig)
-        paths.append(path)
-    return paths
 
 
 def _mechanisms(text: str) -> list[tuple[str, str]]:

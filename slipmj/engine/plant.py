@@ -40,12 +40,18 @@ import mujoco
 import numpy as np
 
 from slipmj.contact import SheLaw, contact_coefficients, creepage, resolve_creep_law
-from slipmj.engine.redo import backward_euler
-from slipmj.engine.structure import contact_jacobian, quiet_mujoco_log, spin_structure
+from slipmj.engine.redo import backward_euler, diverged, law_state
+from slipmj.engine.structure import (
+    contact_jacobian,
+    quiet_mujoco_log,
+    spin_structure,
+    step_constants,
+)
 from slipmj.engine.visual_side import VisualSide
-from slipmj.errors import InputError, SimulationDiverged
+from slipmj.errors import InputError
+from slipmj.mjcf.cache import cached_rig
 from slipmj.mjcf.inertia import RigInertias, rig_inertias
-from slipmj.mjcf.model import RigModel, compile_rig
+from slipmj.mjcf.model import RigModel
 from slipmj.motor import MOTOR_MODES, MotorEnvelope, motor_envelope
 from slipmj.params import N_AXLES, RigParameters
 from slipmj.plant import Sampler, SampleState
@@ -102,6 +108,12 @@ class RigPlant(VisualSide):
         self.wheel_mass, self.wheel_damping = s.wheel_mass, s.wheel_damping
         self.rail_mass, self.rail_damping = s.rail_mass, s.rail_damping
         self._ke = np.zeros(self.model.nv)
+        # what advance() unpacks on every call, computed once (the same expressions)
+        self._step_constants = step_constants(s, self.rig, self.dt)
+        # MuJoCo's arrays as memoryviews (the same doubles, half the cost of numpy's scalar
+        # indexing); MjData's buffers live as long as the data
+        d = self.data
+        self._views = tuple(memoryview(a) for a in (d.qvel, d.qfrc_applied, d.ctrl, d.sensordata))
 
     # -- Plant protocol ------------------------------------------------------------------------
     def reset(self, omega_wheel: Sequence[float], omega_rail: float) -> None:
@@ -129,6 +141,15 @@ class RigPlant(VisualSide):
         self._cache = None
         self._law_state = self._evaluate_now()
 
+    def set_law(self, axle: int, law) -> None:
+        """Axle's (1-based) creep law from now on (a condition event, issue 11): the plant's
+        law becomes per axle (:func:`slipmj.contact.conditions.with_axle_law`)."""
+        from slipmj.contact.conditions import with_axle_law
+
+        self.law = with_axle_law(self.law, self.contacts, axle, law)
+        self._cache = None
+        self._law_state = self._evaluate_now()
+
     def measured_speeds(self) -> tuple[tuple[float, float, float, float], float]:
         v = self.data.qvel
         rig = self.rig
@@ -140,15 +161,26 @@ class RigPlant(VisualSide):
         return tuple(float(s[a]) for a in self.rig.normal_force_adr)
 
     def snapshot(self) -> tuple[float, ...]:
-        w_list, o5 = self.measured_speeds()
-        forces, slips, speeds = self._law_state
+        v, _, _, s = self._views
+        k1, k2, k3, k4, kr = self._step_constants[0]
+        n1, n2, n3, n4 = self._step_constants[2]
+        forces, (w1, w2, w3, w4), (V1, V2, V3, V4) = self._law_state
         return (
             self.time,
-            *w_list,
-            o5,
-            *(creepage(slips[i], speeds[i]) for i in range(N_AXLES)),
+            v[k1],
+            v[k2],
+            v[k3],
+            v[k4],
+            v[kr],
+            creepage(w1, V1),
+            creepage(w2, V2),
+            creepage(w3, V3),
+            creepage(w4, V4),
             *forces,
-            *self.normal_loads(),
+            s[n1],
+            s[n2],
+            s[n3],
+            s[n4],
             *self.torque,
         )
 
@@ -158,20 +190,7 @@ class RigPlant(VisualSide):
         return 0.5 * float(self.data.qvel @ self._ke)
 
     # -- stepping --------------------------------------------------------------------------------
-    def _evaluate_now(self):
-        """Creep forces at the current state: (F (4), w (4), V (4))."""
-        v = self.data.qvel
-        o5 = float(v[self.rig.rail_dof])
-        loads = self.normal_loads()
-        forces, slips, speeds = [], [], []
-        for i in range(N_AXLES):
-            big_v = self.big_r[i] * o5
-            w = self.r[i] * float(v[self.rig.wheel_dofs[i]]) - big_v
-            f, _ = self.law(w, big_v, loads[i], self.friction[i], self.contacts[i])
-            forces.append(f)
-            slips.append(w)
-            speeds.append(big_v)
-        return forces, slips, speeds
+    _evaluate_now = law_state  # the law at the current state (slipmj.engine.redo)
 
     def advance(
         self,
@@ -189,28 +208,32 @@ class RigPlant(VisualSide):
         commands are left in :attr:`command`.
 
         The loop is written out for the four contacts in plain floats (no numpy per step):
-        it is where the run's time goes.
+        it is where the run's time goes. MuJoCo's arrays are read and written through
+        memoryviews, the constants come from one tuple made once, and the previous step's
+        end-of-step law values stay in locals.
         """
-        m, d, rig = self.model, self.data, self.rig
+        m, d = self.model, self.data
         law, env = self.law, self.envelope
         step1, step2 = mujoco.mj_step1, mujoco.mj_step2
-        qvel, qfrc, ctrl, sens = d.qvel, d.qfrc_applied, d.ctrl, d.sensordata
+        qvel, qfrc, ctrl, sens = self._views
+        new_state = tuple.__new__  # SampleState(...) without its Python-level __new__
         h = self.dt
         mu1, mu2, mu3, mu4 = self.friction
-        e1, e2, e3, e4 = (self.tolerance * x for x in self.friction)
+        tol = self.tolerance
+        e1, e2, e3, e4 = tol * mu1, tol * mu2, tol * mu3, tol * mu4
         c1, c2, c3, c4 = self.contacts
-        k1, k2, k3, k4 = rig.wheel_dofs
-        kr = rig.rail_dof
-        a1, a2, a3, a4 = rig.motor_ids
-        s1, s2, s3, s4 = rig.normal_force_adr
-        r1, r2, r3, r4 = self.r
-        q1, q2, q3, q4 = self.big_r
-        i1, i2, i3, i4 = (1.0 / x for x in self.wheel_mass)
-        b1, b2, b3, b4 = self.wheel_damping
-        ir, br = 1.0 / self.rail_mass, self.rail_damping
-        # h * alpha_i = h r_i^2 / J_i and h * beta * R_i = h R_i / J_eq (A's two parts)
-        ha1, ha2, ha3, ha4 = h * r1 * r1 * i1, h * r2 * r2 * i2, h * r3 * r3 * i3, h * r4 * r4 * i4
-        hb1, hb2, hb3, hb4 = h * q1 * ir, h * q2 * ir, h * q3 * ir, h * q4 * ir
+        (
+            (k1, k2, k3, k4, kr),
+            (a1, a2, a3, a4),
+            (s1, s2, s3, s4),
+            (r1, r2, r3, r4),
+            (q1, q2, q3, q4),
+            (i1, i2, i3, i4),
+            (b1, b2, b3, b4),
+            (ir, br),
+            (ha1, ha2, ha3, ha4),
+            (hb1, hb2, hb3, hb4),
+        ) = self._step_constants
         u1, u2, u3, u4 = (float(x) for x in torque)
         limited = env.enabled
         t1, t2, t3, t4 = u1, u2, u3, u4
@@ -220,31 +243,33 @@ class RigPlant(VisualSide):
         every = max(1, int(sample_every))
         next_sample = n_steps if sampler is None else every - self.steps % every
         k0 = self.steps
-        cache = self._cache
+        # the previous step's predicted end state and the law there (x, p5; E, H)
+        cached = self._cache is not None
+        if cached:
+            x1, x2, x3, x4, p5, (E1, H1, E2, H2, E3, H3, E4, H4) = self._cache
+        else:
+            x1 = x2 = x3 = x4 = p5 = E1 = H1 = E2 = H2 = E3 = H3 = E4 = H4 = 0.0
         e_motor = e_creep = e_bear = 0.0
-        G1 = G2 = G3 = G4 = E1 = E2 = E3 = E4 = P1 = P2 = P3 = P4 = 0.0
+        G1 = G2 = G3 = G4 = P1 = P2 = P3 = P4 = 0.0
         for n in range(n_steps):
             step1(m, d)
-            v = qvel.tolist()
-            o1, o2, o3, o4, o5 = v[k1], v[k2], v[k3], v[k4], v[kr]
+            o1, o2, o3, o4, o5 = qvel[k1], qvel[k2], qvel[k3], qvel[k4], qvel[kr]
             if n == next_sample:  # a controller sample: true speeds, last delivered torques
                 next_sample += every
                 u1, u2, u3, u4 = sampler(  # type: ignore[misc]
-                    (k0 + n) * h, SampleState((o1, o2, o3, o4), o5, (t1, t2, t3, t4))
+                    (k0 + n) * h, new_state(SampleState, ((o1, o2, o3, o4), o5, (t1, t2, t3, t4)))
                 )
                 if not limited:
                     t1, t2, t3, t4 = u1, u2, u3, u4
                     ctrl[a1], ctrl[a2], ctrl[a3], ctrl[a4] = t1, t2, t3, t4
-            sv = sens.tolist()
-            n1, n2, n3, n4 = sv[s1], sv[s2], sv[s3], sv[s4]
+            n1, n2, n3, n4 = sens[s1], sens[s2], sens[s3], sens[s4]
             V1, V2, V3, V4 = q1 * o5, q2 * o5, q3 * o5, q4 * o5
             w1, w2, w3, w4 = r1 * o1 - V1, r2 * o2 - V2, r3 * o3 - V3, r4 * o4 - V4
-            if cache is not None and (
-                abs(w1 - cache[0]) + abs(w2 - cache[1]) + abs(w3 - cache[2]) + abs(w4 - cache[3])
-                <= 4e-12
-                and abs(o5 - cache[4]) <= 1e-12 * (1.0 + abs(o5))
+            if cached and (
+                abs(w1 - x1) + abs(w2 - x2) + abs(w3 - x3) + abs(w4 - x4) <= 4e-12
+                and abs(o5 - p5) <= 1e-12 * (1.0 + abs(o5))
             ):
-                F1, D1, F2, D2, F3, D3, F4, D4 = cache[5]
+                F1, D1, F2, D2, F3, D3, F4, D4 = E1, H1, E2, H2, E3, H3, E4, H4
             else:
                 F1, D1 = law(w1, V1, n1, mu1, c1)
                 F2, D2 = law(w2, V2, n2, mu2, c2)
@@ -319,7 +344,7 @@ class RigPlant(VisualSide):
                 + b3 * p3 * (o3 + p3)
                 + b4 * p4 * (o4 + p4)
             )
-            cache = (x1, x2, x3, x4, p5, (E1, H1, E2, H2, E3, H3, E4, H4))
+            cached = True
             if not -1e9 < p1 + p2 + p3 + p4 + p5 < 1e9:
                 self._diverged(n_steps)
         self.motor_work += 0.5 * h * e_motor
@@ -329,14 +354,10 @@ class RigPlant(VisualSide):
         self.time = self.steps * h
         self.command = (u1, u2, u3, u4)
         if n_steps > 0:
-            self._cache = cache
+            self._cache = (x1, x2, x3, x4, p5, (E1, H1, E2, H2, E3, H3, E4, H4))
             self.torque = [t1, t2, t3, t4]
             self.creep_force = [G1, G2, G3, G4]
-            self._law_state = (
-                [E1, E2, E3, E4],
-                [cache[0], cache[1], cache[2], cache[3]],
-                [P1, P2, P3, P4],
-            )
+            self._law_state = ([E1, E2, E3, E4], [x1, x2, x3, x4], [P1, P2, P3, P4])
             # Any MuJoCo warning (bad qpos/qvel/qacc resets the state, a full contact or
             # constraint buffer drops forces): the run is no longer the rig's; counters are
             # zeroed by reset().
@@ -346,14 +367,7 @@ class RigPlant(VisualSide):
 
     _backward_euler = backward_euler  # step 4's redo, the rare path (slipmj.engine.redo)
 
-    def _diverged(self, n_steps: int, quantity: str = "wheel and rail speeds") -> None:
-        w_list, o5 = self.measured_speeds()
-        raise SimulationDiverged(
-            self.time + n_steps * self.dt,
-            self.steps + n_steps,
-            {"omega_wheel": [round(x, 6) for x in w_list], "omega_rail": o5},
-            quantity=quantity,
-        )
+    _diverged = diverged  # raises SimulationDiverged (slipmj.engine.redo)
 
 
 def make_rig_plant(
@@ -377,5 +391,6 @@ def make_rig_plant(
         raise InputError("--dt", "dt", dt, "a step in (0, 0.02] s")
     law = SheLaw() if creep_law is None else resolve_creep_law(creep_law)
     quiet_mujoco_log()
-    rig = compile_rig(params, timestep=dt, motor_ctrllimited=(motor == "rated"), physics_only=True)
+    # the physics-only model, from the compiled-model cache (slipmj.mjcf.cache) when it holds it
+    rig = cached_rig(params, timestep=dt, motor_ctrllimited=(motor == "rated"))
     return RigPlant(rig, params, law, motor_envelope(params, motor), tolerance=tolerance)

@@ -10,9 +10,10 @@ live stream), so the two cannot differ. Entities (times on ``sim_time``)::
     plots/speed/axle_<i>/rail_at_wheel omega_5 R_i / r_i: the no-creep wheel speed [rad/s]
     plots/creepage/axle_<i>            creepage [1]
     plots/creep_force/axle_<i>/force   creep force F_i [N]
-    plots/creep_force/axle_<i>/mu_n    adhesion limit mu_i N_i [N] (mu as the law uses it)
+    plots/creep_force/axle_<i>/mu_n    adhesion limit mu_i N_i [N] (mu as the law has it; sign of F)
     plots/normal_load/axle_<i>         N_i [N]
     plots/torque/axle_<i>              delivered motor torque [N m]
+    plots/coupling_torque/axle_<i>     coupling torque S_i on disc i [N m] (compliant rig)
     plots/control/<name>/axle_<i>      controller telemetry (``control_<name>_<i>`` series)
 
 Axles keep apart by width as well as colour (:mod:`slipmj.viz.style`): coinciding curves
@@ -28,7 +29,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from slipmj.contact import effective_friction
-from slipmj.scenarios.timeline import friction_timeline
+from slipmj.scenarios.timeline import condition_steps, friction_timeline, law_timeline
 from slipmj.viz.rrutil import part, scalar_style, send_scalars
 from slipmj.viz.style import AXLE_RGBA, RAIL_RGBA, RERUN_WIDTHS
 
@@ -40,6 +41,8 @@ PLOT_GROUPS = (
     ("torque", "motor torque [N·m]"),
 )
 """(entity group under plots/, view title) of the default layout's plot grid."""
+COUPLING_GROUP = ("coupling_torque", "coupling torque S [N·m]")
+"""The grid's extra view when the run has the compliant rig's ``coupling_torque``."""
 
 
 @dataclass(frozen=True)
@@ -60,9 +63,16 @@ def friction_series(config, t: np.ndarray) -> np.ndarray:
     """mu_i(t) (n, 4) as the creep law uses it: the scenario's friction timeline (the one the
     metrics use), through the law's own mu0 where it has one (Polach's presets)."""
     mu = friction_timeline([a.friction for a in config.params.axles], config.scenario.events, t)
-    values, where = np.unique(mu, return_inverse=True)
-    used = np.asarray([effective_friction(config.creep_law, float(m)) for m in values])
-    return used[where].reshape(mu.shape)
+    conditions = getattr(config.scenario, "conditions", ())
+    steps = condition_steps(config.creep_law, conditions) if conditions else []
+    index, laws = law_timeline(config.creep_law, steps, t)  # the law in force (conditions)
+    out = np.empty_like(mu)
+    for li in np.unique(index):
+        rows = index == li
+        values, where = np.unique(mu[rows], return_inverse=True)
+        used = np.asarray([effective_friction(laws[li], float(m)) for m in values])
+        out[rows] = used[where.ravel()]
+    return out
 
 
 def plot_series(config, series_keys: Iterable[str]) -> list[PlotSeries]:
@@ -97,13 +107,30 @@ def plot_series(config, series_keys: Iterable[str]) -> list[PlotSeries]:
                 f"μN axle {n}",
                 lighter(c),
                 1.0,
-                lambda s, i=i: friction_series(config, s["t"])[:, i] * s["normal_load"][:, i],
+                # signed as F, so a braking wheel's limit is drawn beside its (negative) force
+                lambda s, i=i: (
+                    np.where(s["creep_force"][:, i] < 0.0, -1.0, 1.0)
+                    * friction_series(config, s["t"])[:, i]
+                    * s["normal_load"][:, i]
+                ),
             ),
             PlotSeries(
                 f"plots/normal_load/axle_{n}", f"N{n}", c, w, lambda s, i=i: s["normal_load"][:, i]
             ),
             PlotSeries(f"plots/torque/axle_{n}", f"T{n}", c, w, lambda s, i=i: s["torque"][:, i]),
         ]
+    series_keys = list(series_keys)
+    if "coupling_torque" in series_keys:  # the compliant rig (issue 12)
+        for i in range(len(config.params.axles)):
+            out.append(
+                PlotSeries(
+                    f"plots/coupling_torque/axle_{i + 1}",
+                    f"S{i + 1}",
+                    AXLE_RGBA[i],
+                    RERUN_WIDTHS[i],
+                    lambda s, i=i: s["coupling_torque"][:, i],
+                )
+            )
     for key, name, axle in controller_series(series_keys):
         color = AXLE_RGBA[(axle - 1) % 4] if axle else RAIL_RGBA
         width = RERUN_WIDTHS[(axle - 1) % 4] if axle else 1.5
