@@ -60,12 +60,17 @@ BRAKING_GAINS: dict[str, dict[str, float]] = {
     "fuzzy": {
         "min_slip_target": MIN_BRAKING_SLIP,
         "initial_slip_target": MIN_BRAKING_SLIP,
+        "rail_filter_time": 0.0,
     },
-    "peak-seeking": {"slip_target": MIN_BRAKING_SLIP},
+    "peak-seeking": {"slip_target": MIN_BRAKING_SLIP, "rail_filter_time": 0.0},
+    "pi": {"rail_filter_time": 0.0},
 }
 """Defaults the shipped controllers get in a braking scenario (a scenario's [control.gains]
-or --gain still win): their slip targets kept above :data:`MIN_BRAKING_SLIP`. ``pi``'s fixed
-2e-3 already is."""
+or --gain still win): their slip targets kept above :data:`MIN_BRAKING_SLIP` (``pi``'s fixed
+2e-3 already is); and the rail speed unfiltered: the mirrored wheel speed carries the
+measured rail speed (omega' = 2 (R/r) omega_5 - omega), so the observer's rail tracker
+(slipmj.control.observer) would filter one side of the slip only (measured: fuzzy's stop
+1.17 x the best on SHE with it, 1.06 without)."""
 
 
 class BrakeDemand:
