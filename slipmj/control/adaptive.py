@@ -80,6 +80,7 @@ class FuzzyController(_SlipLoop):
         self.dither = gain(g, "dither", 0.02)
         obs.setdefault("dither_frequency", gain(g, "dither_frequency", 3.0, low=1e-6))
         self.cut_target_factor = gain(g, "cut_target_factor", 2.0, low=1.0)
+        self.rescale_floor = gain(g, "rescale_floor", 0.25)
         self.loop_gain = gain(g, "loop_gain", 0.05)
         self.torque_gain_min = gain(g, "torque_gain_min", 20.0)
         self.torque_gain_max = gain(g, "torque_gain_max", 60.0)
@@ -133,6 +134,9 @@ class FuzzyController(_SlipLoop):
                 self._rescale[i] = None
                 ratio = f_now / f0 if f0 > 0.0 else 1.0
                 if 0.0 < ratio < 1.0 / self.cut_target_factor:
+                    # at most to a quarter: a deeper drop (a leaf film) is short, and the
+                    # target must climb back when it ends
+                    ratio = max(ratio, self.rescale_floor)
                     self._ln[i] = min(self._ln[i], ln0 + math.log(ratio))
             else:
                 xi_now = max(obs.creepage[i], 0.1 * xs)
