@@ -139,9 +139,9 @@ class PeakSeekingController(_SlipLoop):
             step = self.min_step + (self.max_step - self.min_step) * min(1.0, frac)
         self._prev[i] = (force, xi)
         delta = max(step * own[i], self.min_torque_step)
-        if xi < self.min_slip_target:
-            # below the creepage the encoders resolve (braking from rest): climb by 5 % of
-            # the torque limit a period, not by a fraction of a torque that starts at 0
+        if xi < 0.5 * self.min_slip_target:
+            # far below the creepage the encoders resolve (braking from rest): climb by 5 %
+            # of the torque limit a period, not by a fraction of a torque that starts at 0
             delta = max(delta, 0.05 * self.info.torque_max)
         own[i] = max(0.0, own[i] + (delta if up else -delta))
         self._restart(i, m.t)
