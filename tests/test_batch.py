@@ -4,28 +4,13 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
+from batch_equality import assert_same
 
 from slipmj.engine.batch import batch_key, can_batch, simulate_batch
 from slipmj.run import resolve_run, simulate
 from slipmj.scenarios.model import FrictionEvent
 
 T_END = 1.5  # [s]: the start transient (re-adhesion from 50 % creepage, redo steps) and control
-
-
-def _assert_same(single, batched):
-    # Issue 14: each simulation's results identical to its single run to 1e-12 relative; the
-    # batch does the scalar operations in the same order (laws through libm), so measured: 0.
-    assert batched.status == single.status
-    sa, sb = single.series.to_dict(), batched.series.to_dict()
-    assert set(sb) == set(sa)
-    for key, a in sa.items():
-        b = sb[key]
-        assert b.shape == a.shape, key
-        assert np.all(np.abs(b - a) <= 1e-12 * np.abs(a)), key
-    summary = batched.summary.to_dict()
-    for key, value in single.summary.to_dict().items():
-        if key != "wall_time_s":
-            assert summary[key] == value, key
 
 
 def test_batch_of_per_simulation_parameters_equals_single_runs():
@@ -42,7 +27,7 @@ def test_batch_of_per_simulation_parameters_equals_single_runs():
     assert can_batch(configs)
     batched = simulate_batch(configs, nthread=2)
     for config, result in zip(configs, batched, strict=True):
-        _assert_same(simulate(config, visual=False), result)
+        assert_same(simulate(config, visual=False), result)
 
 
 @pytest.mark.parametrize(
@@ -61,7 +46,7 @@ def test_modes_motors_and_laws_equal_single_runs(scenario, kwargs):
     ]
     batched = simulate_batch(configs, nthread=1)
     for config, result in zip(configs, batched, strict=True):
-        _assert_same(simulate(config, visual=False), result)
+        assert_same(simulate(config, visual=False), result)
 
 
 def test_mechanisms_mixed_in_one_batch_equal_single_runs():
@@ -77,7 +62,7 @@ def test_mechanisms_mixed_in_one_batch_equal_single_runs():
     ]
     assert can_batch(configs)
     for config, result in zip(configs, simulate_batch(configs, nthread=2), strict=True):
-        _assert_same(simulate(config, visual=False), result)
+        assert_same(simulate(config, visual=False), result)
 
 
 def test_what_cannot_share_a_batch():

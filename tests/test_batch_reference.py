@@ -2,8 +2,8 @@
 
 from dataclasses import replace
 
-import numpy as np
 import pytest
+from batch_equality import assert_same
 
 from slipmj.reference.batch import ReferenceBatch, reference_batch_key, simulate_reference_batch
 from slipmj.run import resolve_run, simulate
@@ -11,23 +11,6 @@ from slipmj.run.simulate import make_plant, make_run_controller
 from slipmj.scenarios.model import FrictionEvent
 
 T_END = 1.0  # [s]: the start transient from 50 % creepage (half steps) and control
-
-
-def _assert_same(single, batched):
-    # Issue 14: each run's results identical to its single run to 1e-12 relative. The batch
-    # does the scalar ROS2 step's operations in the same order (laws through libm), and the
-    # rare half steps are the single run's own code: measured 0 difference.
-    assert batched.status == single.status
-    sa, sb = single.series.to_dict(), batched.series.to_dict()
-    assert set(sb) == set(sa)
-    for key, a in sa.items():
-        b = sb[key]
-        assert b.shape == a.shape, key
-        assert np.all(np.abs(b - a) <= 1e-12 * np.abs(a)), key
-    summary = batched.summary.to_dict()
-    for key, value in single.summary.to_dict().items():
-        if key != "wall_time_s":
-            assert summary[key] == value, key
 
 
 def test_mechanisms_parameters_and_events_equal_single_runs():
@@ -52,7 +35,7 @@ def test_mechanisms_parameters_and_events_equal_single_runs():
         configs[b] = replace(configs[b], scenario=replace(configs[b].scenario, events=ev))
     assert len({reference_batch_key(c) for c in configs}) == 1
     for config, result in zip(configs, simulate_reference_batch(configs), strict=True):
-        _assert_same(simulate(config, visual=False), result)
+        assert_same(simulate(config, visual=False), result)
 
 
 @pytest.mark.parametrize(
@@ -74,7 +57,7 @@ def test_motor_and_law_equal_single_runs(scenario, kwargs):
         ),
     ]
     for config, result in zip(configs, simulate_reference_batch(configs), strict=True):
-        _assert_same(simulate(config, visual=False), result)
+        assert_same(simulate(config, visual=False), result)
 
 
 def test_the_half_steps_are_exercised():

@@ -82,7 +82,7 @@ def simulate_batch(configs: Sequence, *, nthread: int = 0, telemetry: bool = Tru
     :class:`~slipmj.run.RunResult` per config, in order. ``nthread``: MuJoCo's batch threads
     (0: all CPUs); ``telemetry``: record the controllers' telemetry series (the summaries
     do not use them; a sweep without ``--keep-series`` saves their memory)."""
-    from slipmj.run.checks import audit_energy, settle_summary
+    from slipmj.run.checks import close_summary
     from slipmj.run.metrics import summarize
     from slipmj.run.result import Failure
     from slipmj.run.simulate import RunResult, make_run_controller
@@ -104,24 +104,12 @@ def simulate_batch(configs: Sequence, *, nthread: int = 0, telemetry: bool = Tru
     wall = (time.perf_counter() - wall0) / len(configs)
     out = []
     for b, c in enumerate(configs):
-        series, energy, status, message, tele_names, steps, inertias = run.result(b)
+        series, energy, _status, _message, tele_names, steps, inertias = run.result(b)
         summary, events, derived = summarize(c, series, energy, tele_names, inertias=inertias)
-        failure = audit_energy(summary) if status == "ok" else None  # as single runs do
-        if run.exc[b] is not None:
-            failure = Failure.from_exception(run.exc[b])
-        if failure is not None:
-            status, message = failure.kind, failure.message
-        summary.update(
-            {
-                "status": status,
-                "message": message,
-                "failure": None if failure is None else failure.to_dict(),
-                "steps": steps,
-                "wall_time_s": wall,
-                "solver": "mujoco+implicit-creep",
-            }
+        failure = None if run.exc[b] is None else Failure.from_exception(run.exc[b])
+        failure, status, message = close_summary(
+            c, summary, series, failure, steps=steps, wall_time_s=wall, solver=c.scenario.method
         )
-        settle_summary(c, summary, series)
         out.append(
             RunResult(
                 c,

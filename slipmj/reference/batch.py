@@ -254,7 +254,7 @@ def simulate_reference_batch(configs: Sequence, *, telemetry: bool = True) -> li
     """Run each config as :func:`slipmj.run.simulate` would; one
     :class:`~slipmj.run.RunResult` per config, in order. ``telemetry``: record the
     controller's telemetry series (the summaries do not use them)."""
-    from slipmj.run.checks import audit_energy, settle_summary
+    from slipmj.run.checks import close_summary
     from slipmj.run.metrics import summarize
     from slipmj.run.simulate import RunResult, _rows_to_series, make_plant, make_run_controller
 
@@ -292,21 +292,15 @@ def simulate_reference_batch(configs: Sequence, *, telemetry: bool = True) -> li
         model = plants[b].model
         inertias = (list(model.j_w), model.j_eq)
         summary, events, derived = summarize(c, series, energy, tele_names, inertias=inertias)
-        failure = run.failure[b]
-        if failure is None:
-            failure = audit_energy(summary)
-        status, message = ("ok", "") if failure is None else (failure.kind, failure.message)
-        summary.update(
-            {
-                "status": status,
-                "message": message,
-                "failure": None if failure is None else failure.to_dict(),
-                "steps": int(run.steps[b]),
-                "wall_time_s": wall,
-                "solver": c.scenario.method,
-            }
+        failure, status, message = close_summary(
+            c,
+            summary,
+            series,
+            run.failure[b],
+            steps=int(run.steps[b]),
+            wall_time_s=wall,
+            solver=c.scenario.method,
         )
-        settle_summary(c, summary, series)
         out.append(
             RunResult(
                 config=c,

@@ -107,3 +107,29 @@ def settle_summary(config: RunConfig, summary: dict[str, Any], series: dict) -> 
     summary["t_95"] = t95
     if t95 is None:
         summary["t_95_reason"] = reason
+
+
+def close_summary(
+    config: RunConfig,
+    summary: dict[str, Any],
+    series: dict,
+    failure: Failure | None,
+    **fields: Any,
+) -> tuple[Failure | None, str, str]:
+    """Finish a run's ``summary`` the one way every run does (single, rig batch, reference
+    batch): the energy audit where the run itself did not fail, its status, message and
+    failure, ``fields`` (steps, wall time, solver, ...) and ``t_95``. Returns (failure,
+    status, message)."""
+    if failure is None:
+        failure = audit_energy(summary)
+    status, message = ("ok", "") if failure is None else (failure.kind, failure.message)
+    summary.update(
+        {
+            "status": status,
+            "message": message,
+            "failure": None if failure is None else failure.to_dict(),
+            **fields,
+        }
+    )
+    settle_summary(config, summary, series)
+    return failure, status, message

@@ -20,7 +20,7 @@ from slipmj.errors import SimulationDiverged
 from slipmj.motor import motor_envelope
 from slipmj.plant import SNAPSHOT_FIELDS, Plant, SampleState, VisualRecord
 from slipmj.reference import ReferenceModel, ReferencePlant
-from slipmj.run.checks import audit_energy, settle_summary
+from slipmj.run.checks import close_summary
 from slipmj.run.conditions import plant_event_steps
 from slipmj.run.config import RunConfig
 from slipmj.run.metrics import friction_steps, summarize
@@ -125,20 +125,9 @@ def simulate(
     summary, events, derived = summarize(config, series, energy, telemetry_names, inertias=inertias)
     if modes is not None:
         summary["modes"] = modes
-    if failure is None:
-        failure = audit_energy(summary)
-    status, message = ("ok", "") if failure is None else (failure.kind, failure.message)
-    summary.update(
-        {
-            "status": status,
-            "message": message,
-            "failure": None if failure is None else failure.to_dict(),
-            **effort,
-            "wall_time_s": wall,
-            "solver": sc.method,
-        }
+    failure, status, message = close_summary(
+        config, summary, series, failure, **effort, wall_time_s=wall, solver=sc.method
     )
-    settle_summary(config, summary, series)
     return RunResult(
         config=config,
         series=series,
