@@ -1,12 +1,14 @@
 """The compliant rig's time per step against the rigid rig's (issue 12: at most 1.3x).
 
-The main job (bench_rig.py's: the paper's no-control run, 1 N*m on disc 1 from rest, 1 ms
-steps) on both plants: the rigid RigPlant and the CompliantRigPlant with the default catalogue
-coupling (slipmj.drivetrain.catalogue_overrides: KTR ROTEX 19). Chunks of ``--chunk`` steps
-are timed alternately on the two (interleaved, so a shared machine's load hits both alike);
-the ratio of each pair is printed with their median. Exits 1 if the median is above --limit.
+Default: the main job a user runs (paper-case1, per-axle paper-fuzzy in the loop, 1 ms
+steps, ``--t-end`` s, whole ``simulate()`` without the 3D poses) on the rigid RigPlant and on
+the CompliantRigPlant with the default catalogue coupling (slipmj.drivetrain.
+catalogue_overrides: KTR ROTEX 19), timed alternately (interleaved, so a shared machine's load
+hits both alike). ``--open-loop``: the plants alone, the paper's no-control run (1 N*m on disc
+1 from rest), in chunks of ``--chunk`` steps. The ratio of each pair is printed with their
+median. Exits 1 if the median is above --limit.
 
-    python benchmarks/bench_compliant.py [--pairs 10 --chunk 5000 --limit 1.3]
+    python benchmarks/bench_compliant.py [--pairs 10 --t-end 20 --limit 1.3] [--open-loop]
 """
 
 from __future__ import annotations
@@ -20,6 +22,7 @@ from slipmj.drivetrain import catalogue_overrides
 from slipmj.engine import make_rig_plant
 from slipmj.engine.compliant import make_compliant_plant
 from slipmj.params.load import parameter_set_path, parse_parameter_set, read_toml
+from slipmj.run import resolve_run, simulate
 
 START = ([0.0] * 4, 1.0)
 TORQUE = [1.0, 0.0, 0.0, 0.0]
@@ -30,7 +33,11 @@ def main() -> int:
     ap.add_argument("--pairs", type=int, default=10, help="interleaved timing pairs")
     ap.add_argument("--chunk", type=int, default=5000, help="steps per timed chunk")
     ap.add_argument("--limit", type=float, default=1.3, help="allowed median ratio")
+    ap.add_argument("--t-end", type=float, default=20.0, help="main job's simulated time [s]")
+    ap.add_argument("--open-loop", action="store_true", help="the plants alone, no controller")
     args = ap.parse_args()
+    if not args.open_loop:
+        return main_job(args)
     path = parameter_set_path("molatefi2020")
     rigid_p = parse_parameter_set(read_toml(path), where=str(path), path=path)
     comp_p = parse_parameter_set(
@@ -55,6 +62,35 @@ def main() -> int:
         )
     med = statistics.median(ratios)
     print(f"median ratio compliant / rigid: {med:.3f} (limit {args.limit})")
+    return 0 if med <= args.limit else 1
+
+
+def main_job(args) -> int:
+    """Interleaved whole simulate() runs of paper-case1, rigid against compliant."""
+    rigid = resolve_run("paper-case1", model="rig", t_end=args.t_end)
+    compliant = resolve_run(
+        "paper-case1",
+        model="rig",
+        t_end=args.t_end,
+        set_overrides=catalogue_overrides(rigid.params),
+    )
+    simulate(rigid, visual=False), simulate(compliant, visual=False)  # warm-up, caches
+    ratios = []
+    steps = rigid.n_steps
+    for _ in range(args.pairs):
+        t0 = time.perf_counter()
+        simulate(rigid, visual=False)
+        t1 = time.perf_counter()
+        simulate(compliant, visual=False)
+        t2 = time.perf_counter()
+        ratios.append((t2 - t1) / (t1 - t0))
+        us = 1e6 / steps
+        print(
+            f"main job: rigid {us * (t1 - t0):6.1f} us/step  compliant {us * (t2 - t1):6.1f} "
+            f"us/step  ratio {ratios[-1]:.3f}"
+        )
+    med = statistics.median(ratios)
+    print(f"median ratio compliant / rigid (main job): {med:.3f} (limit {args.limit})")
     return 0 if med <= args.limit else 1
 
 
