@@ -207,8 +207,9 @@ def describe(result) -> str:
         f"dt = {fmt(s.get('dt'))} s",
         f"- ω5 at the end: {fmt(s.get('omega_rail_end'))} rad/s "
         f"(eq 56: {fmt(s.get('omega_rail_eq56'))} rad/s)",
-        f"- sliding axles at the end: {sliding}; adhesion utilisation "
-        f"{fmt(s.get('adhesion_utilization'))}",
+        # the honest metric the CLI prints too (issue 11), not the end sample's sum F / sum mu N
+        f"- sliding axles at the end: {sliding}; use of available adhesion "
+        f"{fmt((s.get('adhesion') or {}).get('utilisation_mean'))} (run mean)",
         "- plots: axles 1-4 in blue, orange, green, red; a plot's title says which axles' "
         "curves coincide (the last drawn hides the others)",
     ]
