@@ -26,7 +26,10 @@ def write_figures(
             ax[2].plot(d["t"], d["torque"][:, axle - 1], label=name, lw=1)
         ax[0].set_ylabel("rail speed ω5 [rad/s]")
         ax[1].set_ylabel(f"slip velocity, axle {axle} [m/s]")
-        ax[1].set_ylim(-0.5, 2.0)
+        # clipped so that a runaway (1000 m/s) does not flatten the others; mirrored for a
+        # brake (its torque, and so its slip, negative), where a locking wheel slides back
+        braking = sum(float(d["torque"][:, axle - 1].sum()) for _, d in items) < 0.0
+        ax[1].set_ylim(*((-2.0, 0.5) if braking else (-0.5, 2.0)))
         ax[2].set_ylabel(f"torque, axle {axle} [N·m]")
         ax[2].set_xlabel("t [s]")
         ax[0].legend(loc="lower right", fontsize=8)
