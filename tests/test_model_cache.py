@@ -256,3 +256,24 @@ def test_compliant_rig_from_the_cache_is_the_compiled_one(tmp_path, monkeypatch,
     assert len(list(tmp_path.glob("rig-*.zip"))) == 1
     cached_rig(params)
     assert len(list(tmp_path.glob("rig-*.zip"))) == 2
+
+
+def test_runs_that_differ_only_in_friction_share_one_entry(folder, params, monkeypatch):
+    """No friction acts in the MuJoCo model (creep is computed outside it), so a μ sweep
+    compiles and stores the rig once; a plant on the shared entry with another μ runs as a
+    freshly compiled one (the same snapshot to the last bit)."""
+    cached_rig(params, motor_ctrllimited=False)
+    entries = sorted(folder.glob("rig-*.zip"))
+    low = load_parameter_set("molatefi2020", {"contact.friction": 0.1})
+    assert _key(low) == _key(params)
+    assert isinstance(cached_rig(low, motor_ctrllimited=False).geometry, CachedLayout)  # a hit
+    assert sorted(folder.glob("rig-*.zip")) == entries  # nothing new stored
+    hit = make_rig_plant(low)
+    assert isinstance(hit.rig.geometry, CachedLayout)
+    monkeypatch.setenv(CACHE_ENV, "off")
+    fresh = make_rig_plant(low)
+    for pl in (hit, fresh):
+        pl.reset([15.0, 15.2, 14.9, 15.1], 3.0)
+        pl.advance([4.0, 8.0, 2.0, 6.0], 500)
+    assert hit.snapshot() == fresh.snapshot()
+    assert hit.creep_dissipation == fresh.creep_dissipation

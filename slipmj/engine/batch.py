@@ -18,13 +18,12 @@ from __future__ import annotations
 
 import time
 from collections.abc import Sequence
-from dataclasses import replace
 
 from slipmj.control.sampler import PAPER_FUZZY
 from slipmj.engine.batch_loop import BatchRun
 from slipmj.engine.compliant import needs_compliant_plant
 from slipmj.engine.plant import RigPlant
-from slipmj.mjcf.model import compile_rig
+from slipmj.mjcf.cache import cached_rig, model_params
 from slipmj.motor import motor_envelope
 from slipmj.params import RigParameters
 
@@ -32,21 +31,12 @@ _MODELS: dict = {}
 
 
 def _rig_model(params: RigParameters, dt: float, limited: bool):
-    """The compiled physics-only rig, shared by configs that differ only in friction (the
-    MuJoCo model holds no friction: creep is computed here)."""
-    key = (
-        replace(
-            params,
-            axles=tuple(replace(a, friction=0.0) for a in params.axles),
-            contact=replace(params.contact, friction=0.0),
-        ),
-        dt,
-        limited,
-    )
+    """The compiled physics-only rig (from the user cache, as single runs get it), shared in
+    this process by configs that differ only in friction (the MuJoCo model holds no friction:
+    creep is computed here; slipmj.mjcf.cache.model_params)."""
+    key = (model_params(params), dt, limited)
     if key not in _MODELS:
-        _MODELS[key] = compile_rig(
-            params, timestep=dt, motor_ctrllimited=limited, physics_only=True
-        )
+        _MODELS[key] = cached_rig(params, timestep=dt, motor_ctrllimited=limited)
     return _MODELS[key]
 
 

@@ -35,7 +35,7 @@ import io
 import json
 import sys
 import zipfile
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import mujoco
@@ -101,6 +101,17 @@ COMPLIANT_MODULES = ("slipmj/mjcf/compliance.py",)
 """What the compliant rig's model comes from beyond :data:`GENERATOR_MODULES`."""
 
 
+def model_params(params: RigParameters) -> RigParameters:
+    """The part of ``params`` a compiled rig depends on: friction set to 0 on every axle and
+    in the contact, since no friction acts in the MuJoCo model (creep is computed outside
+    it, slipmj.mjcf.spec): runs that differ only in μ share one model and one cache entry."""
+    return replace(
+        params,
+        axles=tuple(replace(a, friction=0.0) for a in params.axles),
+        contact=replace(params.contact, friction=0.0),
+    )
+
+
 def model_key(
     params: RigParameters,
     *,
@@ -115,7 +126,7 @@ def model_key(
         {
             "format": FORMAT_VERSION,
             "variant": variant,
-            "params": canonical(params),
+            "params": canonical(model_params(params)),
             "timestep": repr(float(timestep)),
             "motor_ctrllimited": bool(motor_ctrllimited),
             "mujoco": mujoco.__version__,
