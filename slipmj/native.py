@@ -19,6 +19,9 @@ __all__ = ["enabled", "kernel", "status"]
 
 _loaded: dict[str, ModuleType | None] = {}
 
+KERNELS = ("probe", "rig", "compliant", "ref", "refbatch", "rigbatch")
+"""The kernels slipmj knows (slipmj/csrc/<name>.c); :func:`status` reports each."""
+
 
 def enabled() -> bool:
     """False when ``SLIPMJ_NATIVE`` is ``off`` / ``0`` / ``no`` (read at each call)."""
@@ -39,7 +42,7 @@ def kernel(name: str) -> ModuleType | None:
 
 def status() -> dict[str, str]:
     """Each known kernel's state: 'built' (with its file), 'not built', or 'disabled'."""
-    names = ("probe", "rig", "ref", "batch")
+    names = KERNELS
     if not enabled():
         return dict.fromkeys(names, "disabled (SLIPMJ_NATIVE=off)")
     out = {}
