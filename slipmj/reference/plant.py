@@ -30,6 +30,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 
+from slipmj import native
 from slipmj.contact import MIN_ROLLING_SPEED, creepage
 from slipmj.errors import SimulationDiverged
 from slipmj.motor import MotorEnvelope, motor_envelope
@@ -68,6 +69,8 @@ class ReferencePlant:
         self.tolerance = float(tolerance)
         self.envelope = envelope or motor_envelope(model.params, "ideal")
         self._h_constants: dict[float, tuple] = {}  # _constants(h), per (sub)step size
+        # the C step loop, or None (not built, or SLIPMJ_NATIVE=off when the plant is made)
+        self._kernel = native.kernel("ref")
         self.reset([0.0] * 4, 0.0)
 
     def reset(self, omega_wheel: Sequence[float], omega_rail: float) -> None:
@@ -99,7 +102,23 @@ class ReferencePlant:
     def advance(self, torque: Sequence[float], n_steps: int, sampler=None, sample_every=1) -> None:
         """``n_steps`` steps; a ``sampler`` replaces the commands as the rig's does
         (slipmj.engine.RigPlant.advance: every ``sample_every`` steps since the reset, not at
-        the call's first step); the last commands are left in ``command``."""
+        the call's first step); the last commands are left in ``command``.
+
+        The step loop runs in the C kernel ``_slipmj_ref`` (slipmj/csrc/ref.c) when it is
+        built: the same doubles as :meth:`_advance_python` (tests/test_native_ref.py), the
+        law, the sampler and the envelope still called as the Python callables they are."""
+        kernel = self._kernel
+        if kernel is None:
+            self._advance_python(torque, n_steps, sampler, sample_every)
+            return
+        m = self.model
+        limits = (MIN_ROLLING_SPEED, MAX_HALVINGS)
+        objects = (m.law, m.normal_load, m.friction, m.contacts, m.c, limits)
+        if kernel.advance(self, torque, n_steps, sampler, sample_every, SampleState, objects):
+            raise SimulationDiverged(self.time, self.steps, self._state())
+
+    def _advance_python(self, torque, n_steps: int, sampler=None, sample_every=1) -> None:
+        """:meth:`advance` in Python: the fallback (no C compiler) and the kernel's oracle."""
         h = self.dt
         env = self.envelope
         step, limit, isfinite = self._step, env.limit, math.isfinite
