@@ -25,6 +25,8 @@ pytestmark = pytest.mark.skipif(
 )
 
 T_END = 1.0  # [s]: the start transient from 50 % creepage (half steps) and control
+# the four contacts differ: a sum over them taken in another order would change the bits
+ASYMMETRIC = {"axles.1.friction": 0.27, "axles.2.wheel_radius": 0.053, "axles.4.normal_load": 430.0}
 
 
 def _run(monkeypatch, config, off: bool):
@@ -63,6 +65,9 @@ def _equal(x, y) -> bool:
 
 CASES = [
     ("paper-case1", {"control": "axle"}),
+    ("paper-case1", {"control": "axle", "set_overrides": ASYMMETRIC}),
+    ("paper-case1", {"control": "vehicle", "set_overrides": ASYMMETRIC, "creep_law": "polach"}),
+    ("paper-case3", {"control": "bogie", "motor": "rated", "set_overrides": ASYMMETRIC}),
     ("paper-case1", {"control": "bogie", "selection": "largest-slip"}),
     ("paper-case2", {"control": "vehicle"}),
     ("paper-case1", {"control": "none"}),
@@ -136,7 +141,7 @@ def _assert_same_state(py, c) -> None:
 
 
 def test_half_steps_and_a_sampler_every_third_step(monkeypatch):
-    config = resolve_run("paper-case1", model="reference", t_end=T_END)
+    config = resolve_run("paper-case1", model="reference", t_end=T_END, set_overrides=ASYMMETRIC)
     py, c = _plants(monkeypatch, config)
     calls = {id(py): [], id(c): []}
 
@@ -157,7 +162,7 @@ def test_half_steps_and_a_sampler_every_third_step(monkeypatch):
 
 
 def test_law_raising_leaves_the_python_loops_state(monkeypatch):
-    config = resolve_run("paper-case1", model="reference", t_end=T_END)
+    config = resolve_run("paper-case1", model="reference", t_end=T_END, set_overrides=ASYMMETRIC)
     py, c = _plants(monkeypatch, config)
     for p in (py, c):
         p.advance(config.scenario.torque, 5)
@@ -177,7 +182,7 @@ def test_law_raising_leaves_the_python_loops_state(monkeypatch):
 
 
 def test_diverging_run_raises_as_the_python_loop(monkeypatch):
-    config = resolve_run("paper-case1", model="reference", t_end=T_END)
+    config = resolve_run("paper-case1", model="reference", t_end=T_END, set_overrides=ASYMMETRIC)
     py, c = _plants(monkeypatch, config)
     errors = []
     for p in (py, c):

@@ -19,11 +19,12 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from slipmj import native
 from slipmj.contact import MIN_ROLLING_SPEED
 from slipmj.contact.laws import contact_arrays
 from slipmj.errors import SimulationDiverged
 from slipmj.plant import SNAPSHOT_WIDTH
-from slipmj.reference.batch_step import Ros2Arrays, ros2_step
+from slipmj.reference.batch_step import Ros2Arrays, contact_row, ros2_step
 
 FIXED_STEP = "ros2-fixed-step"
 
@@ -136,11 +137,17 @@ class ReferenceBatch:
         limited, hh = self.limited, 0.5 * h
         em = self.energy
         hc = hh * k.c
+        kernel = native.kernel("refbatch")
+        if kernel is not None:  # the same loop with its per-step arithmetic in C
+            from slipmj.reference.batch_native import run_native
+
+            self.o, self.o5 = run_native(self, kernel, o, o5, fs, u, events, chunk_start, alive)
+            return
         for n in range(n_total):
             for b, axle, mu in events.get(n, ()):
                 k.mu[b, axle - 1] = mu  # ReferencePlant.set_friction: the law again, here
                 fb = k.law.vectorized(  # type: ignore[attr-defined]
-                    fs[2][b], fs[3][b], k.loads[b], k.mu[b], _row(k.contacts, b)
+                    fs[2][b], fs[3][b], k.loads[b], k.mu[b], contact_row(k.contacts, b)
                 )
                 fs[0][b], fs[1][b] = fb
             tq = self._limit(u, o) if limited else u
@@ -237,17 +244,6 @@ class ReferenceBatch:
             ke = 0.5 * m.j_eq * float(o5[b]) ** 2
             out[b] = ke + sum(0.5 * m.j_w[i] * float(o[b, i]) ** 2 for i in range(4))
         return out
-
-
-def _row(contacts, b: int):
-    """Run b's contact arrays (fields that are one float stay one float)."""
-    from slipmj.contact.laws import ContactArrays
-
-    def pick(x):
-        return x[b] if isinstance(x, np.ndarray) else x
-
-    c = contacts
-    return ContactArrays(pick(c.creep_coefficient), pick(c.reference_load), pick(c.load_exponent))
 
 
 def simulate_reference_batch(configs: Sequence, *, telemetry: bool = True) -> list:

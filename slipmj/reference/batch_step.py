@@ -104,3 +104,14 @@ def ros2_step(k: Ros2Arrays, t, o, o5, fs):
     F, D = law(W, V, loads, mus, cs)
     lin &= (np.abs(F - f - d * (W - w + e * (V - v))) <= scale).all(axis=1)
     return n, n5, (F, D, W, V), lin
+
+
+def contact_row(contacts, b: int):
+    """Run b's contact arrays (fields that are one float stay one float)."""
+    from slipmj.contact.laws import ContactArrays
+
+    def pick(x):
+        return x[b] if isinstance(x, np.ndarray) else x
+
+    c = contacts
+    return ContactArrays(pick(c.creep_coefficient), pick(c.reference_load), pick(c.load_exponent))
