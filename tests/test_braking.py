@@ -294,3 +294,18 @@ def test_braking_and_conditions_stay_off_the_batch_path():
         assert batch_key(cfg) is None
     control = resolve_run("drop-axle2", model="rig", controller="paper-fuzzy", set_overrides=rigid)
     assert batch_key(control) is not None
+
+
+def test_brake_run_mean_use_counts_the_stop_only():
+    # The run-mean use of a brake counts the samples from the demand's start to the stop (as
+    # the stopping time does): running on after the stop, when nothing is asked for, must not
+    # change it: the same run 3 s longer gives the same mean (rel 1e-12: the same samples and
+    # weights, the extra ones weighted 0; the run stops at ~4.7 s).
+    import slipmj
+
+    short = slipmj.simulate("braking-wsp", model="reference", t_end=6.0)
+    longer = slipmj.simulate("braking-wsp", model="reference", t_end=9.0)
+    assert short.summary.braking["stopping_time"] is not None
+    a, b = short.summary.adhesion["utilisation_mean"], longer.summary.adhesion["utilisation_mean"]
+    assert a == pytest.approx(b, rel=1e-12)
+    assert 0.5 < a <= 1.0 + 1e-9

@@ -271,9 +271,10 @@ def _event_times(config: RunConfig) -> list[float]:
 
 
 def adhesion_metrics(config: RunConfig, series: dict[str, np.ndarray], sliding) -> dict:
-    """Utilisation of the available force (run and per event window), sliding time, slide
-    starts, peak slip velocity, slip energy, re-adhesion and torque-cut times per event,
-    torque total variation. Computed from the series alone (see README.md)."""
+    """Utilisation of the available force (over the run -- a brake's over its stop -- and per
+    event window), sliding time, slide starts, peak slip velocity, slip energy, re-adhesion
+    and torque-cut times per event, torque total variation. Computed from the series alone
+    (see README.md)."""
     p = config.params
     t = series["t"]
     # braking (a brake demand): the force and torque that count are the retarding ones
@@ -330,8 +331,21 @@ def adhesion_metrics(config: RunConfig, series: dict[str, np.ndarray], sliding) 
         )
         events.append(w)
     tv = np.abs(np.diff(torque, axis=0)).sum(axis=0) / span
+    # A brake's run mean counts the samples of the stop itself, as the stopping time does
+    # (slipmj.run.braking): from the demand's start until the rail first reaches the stop
+    # speed. Before, nothing is asked; after, no force is asked for and none is available to
+    # use, so those samples would only dilute the mean (issue 11's table).
+    demand = getattr(config.scenario, "demand", None)
+    run_w = dt + 1e-15
+    if demand is not None:
+        braking = t >= demand.start - 1e-12
+        stopped = braking & (series["omega_rail"] * float(p.rail.radius) <= demand.stop_speed)
+        if stopped.any():
+            braking[int(np.argmax(stopped)) :] = False
+        if braking.any():
+            run_w = run_w * braking
     return {
-        "utilisation_mean": float(np.average(util_t, weights=dt + 1e-15)),
+        "utilisation_mean": float(np.average(util_t, weights=run_w)),
         "utilisation_mean_per_axle": [
             float(np.average(util_axle_t[:, i], weights=dt + 1e-15)) for i in range(4)
         ],
