@@ -287,7 +287,23 @@ def test_paper_fuzzy_is_traction_only(capsys, tmp_path):
     )
     assert code == 2
     line = capsys.readouterr().err.strip().splitlines()
-    assert len(line) == 1 and "control.controller" in line[0] and "traction-only" in line[0]
+    # the controller came from --controller: the error names the option, not the file's key
+    assert len(line) == 1 and "--controller: controller = 'paper-fuzzy'" in line[0]
+    assert "traction-only" in line[0]
+
+
+def test_braking_scenario_file_with_paper_fuzzy_names_its_key(tmp_path, capsys):
+    from slipmj.cli import main
+    from slipmj.scenarios.model import scenario_path
+
+    text = scenario_path("braking-wsp").read_text()
+    bad = tmp_path / "brake.toml"
+    bad.write_text(text.replace('controller = "fuzzy"', 'controller = "paper-fuzzy"'))
+    code = main(["simulate", str(bad), "--model", "reference", "--out", str(tmp_path / "o")])
+    assert code == 2
+    line = capsys.readouterr().err.strip().splitlines()
+    assert len(line) == 1 and str(bad) in line[0] and "control.controller" in line[0]
+    assert not (tmp_path / "o").exists()  # nothing half-written
 
 
 def test_leaf_preset_is_softer_than_wet():

@@ -22,8 +22,10 @@ from slipmj.scenarios import Scenario
 from slipmj.scenarios.timeline import condition_steps, law_timeline
 
 
-def check_run_extras(sc: Scenario, law: Any, where: str) -> None:
-    """Bad combinations of a resolved scenario and its law / controller, as input errors."""
+def check_run_extras(sc: Scenario, law: Any, where: str, *, controller_given: bool = False) -> None:
+    """Bad combinations of a resolved scenario and its law / controller, as input errors;
+    ``controller_given``: the controller came from ``--controller`` (the API's
+    ``controller=``), so the error names that option instead of the scenario's key."""
     if sc.conditions and not has_conditions(law):
         c = sc.conditions[0]
         raise InputError(
@@ -36,8 +38,8 @@ def check_run_extras(sc: Scenario, law: Any, where: str) -> None:
     if sc.demand is not None and sc.control.mode != "none":
         if sc.control.controller == "paper-fuzzy":
             raise InputError(
-                where,
-                "control.controller",
+                "--controller" if controller_given else where,
+                "controller" if controller_given else "control.controller",
                 "paper-fuzzy",
                 "fuzzy, pi, peak-seeking, none or your own for a brake demand "
                 "([experiment.demand]): paper-fuzzy is traction-only",

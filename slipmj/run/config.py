@@ -204,7 +204,8 @@ def resolve_run(
                     "only with --model reference: the 3D rig takes its inertias from its meshes",
                 )
     law = _creep_law(sc, creep_law, where)
-    check_run_extras(sc, law, where)  # conditions need Polach; braking needs a braking controller
+    # conditions need Polach; braking needs a braking controller (named as the user gave it)
+    check_run_extras(sc, law, where, controller_given=controller is not None)
     sc = replace(sc, creep_law=law_name(law))
     sc = _with_solver(sc, solver)
     check_start_state(sc, rig, where)
