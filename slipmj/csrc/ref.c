@@ -464,7 +464,10 @@ static PyObject *advance(PyObject *self, PyObject *const *args, Py_ssize_t nargs
     PyObject *mobj = args[6];
     long long n_steps = PyLong_AsLongLong(args[2]);
     if (n_steps == -1 && PyErr_Occurred()) return NULL;
-    long long every = PyLong_AsLongLong(args[4]);
+    PyObject *every_int = PyNumber_Long(args[4]); /* int(sample_every), as the Python loop */
+    if (every_int == NULL) return NULL;
+    long long every = PyLong_AsLongLong(every_int);
+    Py_DECREF(every_int);
     if (every == -1 && PyErr_Occurred()) return NULL;
     if (every < 1) every = 1;
     if (sampler == Py_None) sampler = NULL;
@@ -479,7 +482,17 @@ static PyObject *advance(PyObject *self, PyObject *const *args, Py_ssize_t nargs
     int failed = 1, diverged = 0;
     double cmd[4], tq[4], h;
 
-    if (seq_doubles(torque, cmd, 4, "torque") < 0) return NULL;
+    {
+        /* c1, c2, c3, c4 = (float(x) for x in torque) */
+        PyObject *fast = PySequence_Fast(torque, "torque: 4 commands");
+        if (fast == NULL) return NULL;
+        int bad = PySequence_Fast_GET_SIZE(fast) != 4;
+        if (bad) PyErr_SetString(PyExc_ValueError, "torque: 4 commands expected");
+        for (int i = 0; i < 4 && !bad; i++)
+            bad = to_float(PySequence_Fast_GET_ITEM(fast, i), &cmd[i]) < 0;
+        Py_DECREF(fast);
+        if (bad) return NULL;
+    }
     if (!PyTuple_Check(mobj) || PyTuple_GET_SIZE(mobj) != 6) {
         PyErr_SetString(PyExc_TypeError, "model_objects: a 6-tuple");
         return NULL;

@@ -106,7 +106,9 @@ class ReferencePlant:
 
         The step loop runs in the C kernel ``_slipmj_ref`` (slipmj/csrc/ref.c) when it is
         built: the same doubles as :meth:`_advance_python` (tests/test_native_ref.py), the
-        law, the sampler and the envelope still called as the Python callables they are."""
+        law, the sampler and the envelope still called as the Python callables they are.
+        It reads the model's law, loads and friction once per call (events change them
+        between calls, never a sampler or a law during one)."""
         kernel = self._kernel
         if kernel is None:
             self._advance_python(torque, n_steps, sampler, sample_every)
