@@ -112,7 +112,7 @@ def _plants(monkeypatch, config):
     py = make_plant(config)
     monkeypatch.delenv("SLIPMJ_NATIVE")
     c = make_plant(config)
-    assert py._kernel is None and c._kernel is not None
+    assert py._native_advance is None and c._native_advance is not None
     for p in (py, c):
         p.reset(config.scenario.omega_wheel, config.scenario.omega_rail)
     return py, c

@@ -69,8 +69,10 @@ class ReferencePlant:
         self.tolerance = float(tolerance)
         self.envelope = envelope or motor_envelope(model.params, "ideal")
         self._h_constants: dict[float, tuple] = {}  # _constants(h), per (sub)step size
-        # the C step loop, or None (not built, or SLIPMJ_NATIVE=off when the plant is made)
-        self._kernel = native.kernel("ref")
+        # the C step loop (a picklable built-in), or None: not built, or SLIPMJ_NATIVE=off
+        # when the plant is made
+        kernel = native.kernel("ref")
+        self._native_advance = kernel.advance if kernel is not None else None
         self.reset([0.0] * 4, 0.0)
 
     def reset(self, omega_wheel: Sequence[float], omega_rail: float) -> None:
@@ -109,14 +111,14 @@ class ReferencePlant:
         law, the sampler and the envelope still called as the Python callables they are.
         It reads the model's law, loads and friction once per call (events change them
         between calls, never a sampler or a law during one)."""
-        kernel = self._kernel
-        if kernel is None:
+        native_advance = self._native_advance
+        if native_advance is None:
             self._advance_python(torque, n_steps, sampler, sample_every)
             return
         m = self.model
         limits = (MIN_ROLLING_SPEED, MAX_HALVINGS)
         objects = (m.law, m.normal_load, m.friction, m.contacts, m.c, limits)
-        if kernel.advance(self, torque, n_steps, sampler, sample_every, SampleState, objects):
+        if native_advance(self, torque, n_steps, sampler, sample_every, SampleState, objects):
             raise SimulationDiverged(self.time, self.steps, self._state())
 
     def _advance_python(self, torque, n_steps: int, sampler=None, sample_every=1) -> None:
