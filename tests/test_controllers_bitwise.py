@@ -1,0 +1,214 @@
+"""The shipped controllers' outputs, bit for bit, against fingerprints made by the code before
+their per-sample cost was cut (issue 14, the controller part).
+
+Each case runs a short closed-loop simulation and records every controller sample: the
+plant's state handed to the sampler, the four commands it returned and its telemetry right
+after. The SHA-256 of those arrays (float64, little endian) and of every recorded series is
+compared with ``tests/data/controller_fingerprints.json``. The file was written by this
+module (``python tests/test_controllers_bitwise.py --write``) from main's controllers at
+commit 4e69fb5, before any change here, so the expected values come from the old code, not
+from the code under test. A mismatch says which array differs; when the sampler's inputs
+already differ the plant (not the controller) moved.
+
+Cases: the paper's controller (``paper-fuzzy``) in every mechanism and both selections, with
+unequal radii (paper-case2), the Polach slip-target schedule, the rated motor, on the rig and
+the reference model; ``fuzzy``, ``pi`` and ``peak-seeking`` on the library's drop-axle2 with
+its friction events moved into the first second (so the cuts and the target rescaling run),
+from the paper's 50 % start slip (protection), with encoder noise, delay and the
+wheel-estimated rail speed; braking with wheel-slide protection (braking-wsp).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import importlib
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from slipmj.api import configure
+
+DATA = Path(__file__).parent / "data" / "controller_fingerprints.json"
+_SIM = importlib.import_module("slipmj.run.simulate")
+
+#: drop-axle2 with its events at 0.4 s and 0.9 s instead of 30 s and 60 s
+_EARLY_EVENTS = (
+    "events = [{ t = 0.4, axle = 2, friction = 0.15 }, { t = 0.9, axle = 2, friction = 0.3 }]"
+)
+
+# name: (scenario, t_end, options); scenario "drop-early" is drop-axle2 with _EARLY_EVENTS
+CASES: dict[str, tuple[str, float, dict]] = {
+    "paper1-axle-rig": ("paper-case1", 1.5, {}),
+    "paper1-bogie-rig": ("paper-case1", 1.0, {"mechanism": "bogie"}),
+    "paper1-vehicle-largest-rig": (
+        "paper-case1",
+        1.0,
+        {"mechanism": "vehicle", "selection": "largest-slip"},
+    ),
+    "paper1-axle-rated-rig": ("paper-case1", 1.0, {"motor": "rated"}),
+    "paper2-bogie-ref": ("paper-case2", 3.0, {"model": "reference", "mechanism": "bogie"}),
+    "paper2-bogie-largest-ref": (
+        "paper-case2",
+        3.0,
+        {"model": "reference", "mechanism": "bogie", "selection": "largest-slip"},
+    ),
+    "paper3-vehicle-ref": ("paper-case3", 3.0, {"model": "reference", "mechanism": "vehicle"}),
+    "paper1-axle-polach-ref": ("paper-case1", 3.0, {"model": "reference", "creep_law": "polach"}),
+    "paper1-axle-ref-sample250": (
+        "paper-case1",
+        2.0,
+        {"model": "reference", "sample_rate": 250.0},
+    ),
+    "fuzzy-drop-rig": ("drop-early", 1.5, {}),
+    "pi-drop-rig": ("drop-early", 1.5, {"controller": "pi"}),
+    "seeking-drop-rig": ("drop-early", 1.5, {"controller": "peak-seeking"}),
+    "fuzzy-paperstart-bogie-ref": (
+        "paper-case1",
+        3.0,
+        {"model": "reference", "controller": "fuzzy", "mechanism": "bogie"},
+    ),
+    "fuzzy-paperstart-vehicle-largest-ref": (
+        "paper-case1",
+        2.0,
+        {
+            "model": "reference",
+            "controller": "fuzzy",
+            "mechanism": "vehicle",
+            "selection": "largest-slip",
+        },
+    ),
+    "pi-paperstart-bogie-rated-ref": (
+        "paper-case1",
+        2.0,
+        {"model": "reference", "controller": "pi", "mechanism": "bogie", "motor": "rated"},
+    ),
+    "seeking-paperstart-vehicle-ref": (
+        "paper-case1",
+        3.0,
+        {"model": "reference", "controller": "peak-seeking", "mechanism": "vehicle"},
+    ),
+    "fuzzy-sensors-ref": (
+        "drop-early",
+        1.5,
+        {
+            "model": "reference",
+            "gains": {
+                "encoder_noise": 0.05,
+                "encoder_delay": 1,
+                "rail_speed": "wheels",
+                "pulses_per_rev": 1024,
+            },
+        },
+    ),
+    "fuzzy-polach-ref": ("drop-early", 1.5, {"model": "reference", "creep_law": "polach"}),
+    "braking-fuzzy-rig": ("braking-wsp", 1.5, {}),
+    "braking-pi-ref": ("braking-wsp", 2.0, {"model": "reference", "controller": "pi"}),
+    "braking-seeking-ref": (
+        "braking-wsp",
+        2.0,
+        {"model": "reference", "controller": "peak-seeking"},
+    ),
+    "braking-none-ref": ("braking-wsp", 1.0, {"model": "reference", "controller": "none"}),
+}
+
+
+def _scenario(name: str, folder: Path) -> str | Path:
+    if name != "drop-early":
+        return name
+    from slipmj.scenarios.data import __file__ as data_init
+
+    text = (Path(data_init).parent / "drop-axle2.toml").read_text()
+    lines = [(_EARLY_EVENTS if ln.startswith("events = ") else ln) for ln in text.splitlines()]
+    path = folder / "drop-early.toml"
+    path.write_text("\n".join(lines) + "\n")
+    return path
+
+
+def _digest(rows) -> str:
+    a = np.ascontiguousarray(np.asarray(rows, dtype=float), dtype="<f8")
+    return hashlib.sha256(repr(a.shape).encode() + a.tobytes()).hexdigest()[:16]
+
+
+class _Recorder:
+    """The run's sampler, recording each sample's inputs, commands and telemetry."""
+
+    def __init__(self, inner) -> None:
+        self.inner = inner
+        self.telemetry_names = inner.telemetry_names
+        self.inputs: list[tuple[float, ...]] = []
+        self.commands: list[tuple[float, ...]] = []
+        self.telemetry_rows: list[tuple[float, ...]] = []
+
+    def reset(self, state, torque) -> None:
+        self.inner.reset(state, torque)
+
+    def __call__(self, t, state):
+        self.inputs.append((t, *state.omega_wheel, state.omega_rail, *state.torque))
+        out = self.inner(t, state)
+        self.commands.append(tuple(out))
+        self.telemetry_rows.append(tuple(self.inner.telemetry()))
+        return out
+
+    def telemetry(self):
+        return self.inner.telemetry()
+
+
+def fingerprint(case: str, folder: Path) -> dict[str, str]:
+    """SHA-256 per array of one case: the sampler's inputs, commands and telemetry at every
+    sample, and every recorded series of the run."""
+    scenario, t_end, options = CASES[case]
+    config = configure(_scenario(scenario, folder), t_end=t_end, **options)
+    made: list[_Recorder] = []
+    original = _SIM.make_run_controller
+
+    def recording(cfg):
+        made.append(_Recorder(original(cfg)))
+        return made[-1]
+
+    _SIM.make_run_controller = recording
+    try:
+        result = _SIM.simulate(config, visual=False)
+    finally:
+        _SIM.make_run_controller = original
+    assert result.status == "ok", result.message
+    (rec,) = made
+    out = {
+        "sample_inputs": _digest(rec.inputs),
+        "sample_commands": _digest(rec.commands),
+        "sample_telemetry": _digest(rec.telemetry_rows),
+    }
+    for name in sorted(result.series):
+        out[f"series:{name}"] = _digest(result.series[name])
+    return out
+
+
+def _expected() -> dict[str, dict[str, str]]:
+    return json.loads(DATA.read_text())
+
+
+@pytest.mark.parametrize("case", sorted(CASES))
+def test_controller_outputs_bit_identical(case, tmp_path):
+    expected = _expected()[case]
+    got = fingerprint(case, tmp_path)
+    assert sorted(got) == sorted(expected), "the run records other series than before"
+    differ = [k for k in sorted(expected) if got[k] != expected[k]]
+    assert not differ, f"{case}: these arrays differ from the old controllers' run: {differ}"
+
+
+def _write() -> None:
+    import tempfile
+
+    with tempfile.TemporaryDirectory() as folder:
+        table = {case: fingerprint(case, Path(folder)) for case in sorted(CASES)}
+    DATA.parent.mkdir(exist_ok=True)
+    DATA.write_text(json.dumps(table, indent=1, sort_keys=True) + "\n")
+    print(f"wrote {DATA} ({len(table)} cases)")
+
+
+if __name__ == "__main__":
+    if sys.argv[1:] != ["--write"]:
+        sys.exit("usage: python tests/test_controllers_bitwise.py --write")
+    _write()
