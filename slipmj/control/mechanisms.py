@@ -59,6 +59,7 @@ from slipmj.control.controller_settings import (
     steps_per_sample,
 )
 from slipmj.control.surface import CompiledSurface, load_surface
+from slipmj.control.unrolled import bind_sample
 from slipmj.errors import InputError
 from slipmj.scenarios import CONTROL_MODES, SELECTIONS
 
@@ -182,17 +183,16 @@ class SlipController:
         self.slip_target = per_axle("slip_target", slip_target, positive)
         self.surface = surface if surface is not None or not self.groups else load_surface()
 
-        # hot-path constants
-        self._ts = self.sample_period
-        self._step = self.sample_period * self.torque_gain
-        self._alpha = self._ts / (tau + self._ts)
-        self._inv_rs = 1.0 / self.rate_scale
-        self._inv_xs = tuple(1.0 / x for x in self.slip_target)
         self._schedule = None
         if slip_target_schedule is not None:
             self._schedule = slip_schedule(slip_target_schedule)
         self._least = selection == "least-slip"
-        self._driver_of = [0.0] * 4
+        # the sample as straight-line code over closure variables (slipmj.control.unrolled:
+        # the same operations as a loop over the axles, a third of its cost); the instance's
+        # ``update`` is that closure, ``sample(t, state)`` the plant's form of it
+        closures = bind_sample(self, self._schedule)
+        self.update, self.sample, self._reset, self._telemetry = closures[:4]
+        self._inverse_targets, self._time = closures[4:]
         self.reset(per_axle("initial_torque", initial_torque, self._torque))
 
     def _torque(self, key: str, value) -> float:
@@ -208,71 +208,28 @@ class SlipController:
     def reset(self, torque: Sequence[float]) -> None:
         """Start from ``torque`` [N m] (4, inside [torque_min, torque_max]); clears the slip
         history so the next sample has slip rate 0."""
-        self._t = per_axle("torque", torque, self._torque)
-        self.torque = list(self._t)
-        self.creepage = [0.0] * 4
-        self.slip_error = [0.0] * 4
-        self.slip_rate = [0.0] * 4
-        self.torque_rate = [0.0] * 4
-        self.driver = [0.0] * 4
-        self._primed = False
-        self.time = math.nan
+        self._reset(per_axle("torque", torque, self._torque))
 
     def update(
         self, t: float, omega_wheel: Sequence[float], omega_rail: float
     ) -> tuple[float, float, float, float]:
-        """One sample; see the module docstring. Plain floats; returns the 4 commands [N m]."""
-        w5 = float(omega_rail)
-        vmin = self.min_rail_speed
-        ts = self._ts
-        alpha = self._alpha
-        primed = self._primed
-        r = self.wheel_radii
-        rr = self.rail_radii
-        xs = self.slip_target
-        if self._schedule is not None:
-            xs = tuple(interp_clamped(abs(rr[i] * w5), *self._schedule[i]) for i in range(4))
-            self._inv_xs = tuple(1.0 / x for x in xs)
-        ixs = self._inv_xs
-        creep = self.creepage
-        err = self.slip_error
-        rate = self.slip_rate
-        for i in range(4):
-            v = abs(rr[i] * w5)  # as slipmj.contact.creepage: |V|, floored
-            if v < vmin:
-                v = vmin
-            xi = (r[i] * float(omega_wheel[i]) - rr[i] * w5) / v
-            e = (xi - xs[i]) * ixs[i]
-            if primed:
-                rate[i] += alpha * ((e - err[i]) / ts - rate[i])
-            creep[i] = xi
-            err[i] = e
-        self._primed = True
-        self.time = t
+        """One sample; see the module docstring. Plain floats; returns the 4 commands [N m].
+        (Each instance replaces this by its compiled sample, slipmj.control.unrolled.)"""
+        return vars(self)["update"](t, omega_wheel, omega_rail)
 
-        torque = self.torque
-        if self.groups:
-            surface = self.surface
-            step = self._step
-            lo = self.torque_min
-            hi = self.torque_max
-            inv_rs = self._inv_rs
-            least = self._least
-            u_of = self.torque_rate
-            driver = self.driver
-            for group in self.groups:
-                k = group[0]
-                for j in group[1:]:
-                    if (creep[j] < creep[k]) if least else (creep[j] > creep[k]):
-                        k = j
-                u = surface(err[k], rate[k] * inv_rs)
-                dk = k + 1.0
-                for i in group:
-                    x = torque[i] + step * u
-                    torque[i] = lo if x < lo else (hi if x > hi else x)
-                    u_of[i] = u
-                    driver[i] = dk
-        return (torque[0], torque[1], torque[2], torque[3])
+    def sample(self, t: float, state) -> tuple[float, float, float, float]:
+        """:meth:`update` on a :class:`slipmj.plant.SampleState` of plain floats (the
+        plant's Sampler form, without the float() conversions). Shadowed like update."""
+        return vars(self)["sample"](t, state)
+
+    # the last sample's values, as the loop kept them in lists (read-only copies now)
+    creepage = property(lambda self: list(self._telemetry()[0:4]), doc="creepage [1] (4)")
+    slip_error = property(lambda self: list(self._telemetry()[4:8]), doc="slip error e (4)")
+    slip_rate = property(lambda self: list(self._telemetry()[8:12]), doc="de/dt [1/s] (4)")
+    torque = property(lambda self: list(self._telemetry()[12:16]), doc="commands [N m] (4)")
+    torque_rate = property(lambda self: list(self._telemetry()[16:20]), doc="fuzzy u (4)")
+    driver = property(lambda self: list(self._telemetry()[20:24]), doc="driving axle (4)")
+    time = property(lambda self: self._time(), doc="the last sample's time [s] (nan: none)")
 
     def sample_constants(self) -> dict[str, object]:
         """The constants :meth:`update` uses per sample, as it uses them (for a vectorised
@@ -280,26 +237,20 @@ class SlipController:
         torque_step (Ts x torque_gain) [N m], rate_alpha (the low-pass a) [1],
         inv_rate_scale [s], inv_slip_target (4) [1], slip_target_schedule (the checked
         table, or None), least_slip (the selection rule) [bool]."""
+        ts = self.sample_period
         return {
-            "sample_period": self._ts,
-            "torque_step": self._step,
-            "rate_alpha": self._alpha,
-            "inv_rate_scale": self._inv_rs,
-            "inv_slip_target": self._inv_xs,
+            "sample_period": ts,
+            "torque_step": ts * self.torque_gain,
+            "rate_alpha": ts / (self.rate_filter_time + ts),
+            "inv_rate_scale": 1.0 / self.rate_scale,
+            "inv_slip_target": self._inverse_targets(),
             "slip_target_schedule": self._schedule,
             "least_slip": self._least,
         }
 
     def telemetry(self) -> tuple[float, ...]:
         """(creepage, slip_error, slip_rate [1/s], torque [N m], torque_rate, driver) x 4."""
-        return (
-            *self.creepage,
-            *self.slip_error,
-            *self.slip_rate,
-            *self.torque,
-            *self.torque_rate,
-            *self.driver,
-        )
+        return self._telemetry()
 
 
 def make_controller(

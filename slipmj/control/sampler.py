@@ -161,12 +161,14 @@ class OracleSampler:
     def __init__(self, controller: SlipController) -> None:
         self.controller = controller
         self.telemetry_names = tuple(controller.telemetry_names)
+        # the controller's sample on the plant's state as it comes (its compiled closure)
+        self._sample = controller.sample
 
     def reset(self, state: PlantState, torque: Sequence[float]) -> None:
         self.controller.reset(torque)
 
     def __call__(self, t: float, state: PlantState):
-        return self.controller.update(t, state.omega_wheel, state.omega_rail)
+        return self._sample(t, state)
 
     def telemetry(self) -> tuple[float, ...]:
         return self.controller.telemetry()

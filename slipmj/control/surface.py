@@ -67,7 +67,23 @@ class CompiledSurface:
         self._ie = (self._ne - 1) / (self._e1 - self._e0)
         self._ir = (self._nr - 1) / (self._r1 - self._r0)
         self._z = [float(v) for v in values.ravel()]  # row-major: index i * nr + j
+        self._cells: list | None = None  # cell_table(), made on first use
         self.output_range = (float(values.min()), float(values.max()))
+
+    def cell_table(self) -> list[list[tuple[float, float, float, float]]]:
+        """Per cell (i, j) of the grid: (z[i, j], z[i + 1, j] - z[i, j], z[i, j + 1],
+        z[i + 1, j + 1] - z[i, j + 1]), the four numbers the bilinear interpolation needs,
+        the differences taken once (the same doubles as taken per call). Made on first use."""
+        if self._cells is None:
+            z, nr = self._z, self._nr
+            self._cells = [
+                [
+                    (z[k], z[k + nr] - z[k], z[k + 1], z[k + nr + 1] - z[k + 1])
+                    for k in range(i * nr, i * nr + nr - 1)
+                ]
+                for i in range(self._ne - 1)
+            ]
+        return self._cells
 
     def __call__(self, error: float, rate: float) -> float:
         """Torque rate u [1] at slip error ``error`` and slip rate ``rate`` (both normalised)."""
@@ -90,12 +106,10 @@ class CompiledSurface:
         if j > self._nr - 2:
             j = self._nr - 2
         ae = fe - i
-        ar = fr - j
-        z = self._z
-        k = i * self._nr + j
-        lo = z[k] + (z[k + self._nr] - z[k]) * ae
-        hi = z[k + 1] + (z[k + self._nr + 1] - z[k + 1]) * ae
-        return lo + (hi - lo) * ar
+        z0, d0, z1, d1 = (self._cells or self.cell_table())[i][j]
+        lo = z0 + d0 * ae
+        hi = z1 + d1 * ae
+        return lo + (hi - lo) * (fr - j)
 
     def evaluate(self, error, rate) -> np.ndarray:
         """Vectorised convenience (tests, plots): the same interpolation over arrays."""
