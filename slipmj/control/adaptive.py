@@ -51,9 +51,18 @@ def _driver(own: list[float], xi: Sequence[float], axles: list[int], selection: 
     """The group's driving axle: "least-slip" the axle whose own loop carries the most
     torque (the most adhesion), "largest-slip" the least; equal torques (within 1 %, as at
     the start) fall back to the creepage rule of the paper (ties: lower axle number)."""
-    hi = max(own[i] for i in axles)
-    lo = min(own[i] for i in axles)
-    if hi - lo <= 0.01 * max(abs(hi), 1e-9):
+    if len(axles) == 1:  # what both rules below return for one axle, whatever its torque
+        return axles[0]
+    # max() and min() of own over the axles, written out (the same comparisons)
+    hi = lo = own[axles[0]]
+    for i in axles[1:]:
+        x = own[i]
+        if x > hi:
+            hi = x
+        if x < lo:
+            lo = x
+    a = abs(hi)
+    if hi - lo <= 0.01 * (1e-9 if 1e-9 > a else a):
         return group_driver(xi, axles, selection)
     pick = max if selection == "least-slip" else min
     return pick(axles, key=lambda i: (own[i], -i))
@@ -106,77 +115,114 @@ class FuzzyController(_SlipLoop):
         self._a_slow = 1.0 - math.exp(-ts / 0.1)
         self._f_slow = [0.0] * 4
         self._rescale: list[tuple[float, float] | None] = [None] * 4
+        # per-sample constants, computed as update() used to compute them each sample
+        self._ln_bounds = (math.log(self.min_slip_target), math.log(self.max_slip_target))
+        self._ln_cut = math.log(self.cut_target_factor)
+        self._inv_cut = 1.0 / self.cut_target_factor
+        self._inv_rs = 1.0 / self.rate_scale
 
     def update(self, m: Measurements) -> Sequence[float]:
+        # Per-sample cost (issue 14): constants and lists in locals; two-argument max/min
+        # written as the comparisons the builtins make (max(a, b): b if b > a else a;
+        # min(a, b): b if b < a else a), so every value is the one they return.
         obs = self.obs
         obs.update(m)
         ts = m.sample_period
         wobble = self.dither * math.sin(obs.phase)  # the next sample's phase
-        lo, hi = math.log(self.min_slip_target), math.log(self.max_slip_target)
+        lo, hi = self._ln_bounds
         info = self.info
+        prot = self.protection
+        cut_now, cap, hold = prot.cut_now, prot.cap, prot.hold_until
+        creep, force = obs.creepage, obs.force
+        ln, rescale, f_slow = self._ln, self._rescale, self._f_slow
+        torque_gain, target = self.torque_gain, self.target
+        exp, log, inf = math.exp, math.log, math.inf
+        g_min, g_max = self.torque_gain_min, self.torque_gain_max
         for i in range(4):
-            xs = math.exp(self._ln[i])
-            f_now = obs.force[i]
-            if self.protection.cut_now[i]:
+            ln_i = ln[i]
+            xs = exp(ln_i)
+            f_now = force[i]
+            if cut_now[i]:
                 # last sample cut this axle: it ran past the peak, so the peak lies below
-                self._ln[i] = min(self._ln[i], math.log(max(obs.creepage[i], xs)))
-                if self._rescale[i] is None:  # the episode's first cut: remember the force
-                    self._rescale[i] = (self._ln[i], self._f_slow[i])
-                self._ln[i] -= math.log(self.cut_target_factor)
+                c = creep[i]
+                x = log(xs if xs > c else c)
+                if x < ln_i:
+                    ln_i = x
+                if rescale[i] is None:  # the episode's first cut: remember the force
+                    rescale[i] = (ln_i, f_slow[i])
+                ln_i -= self._ln_cut
                 obs.forget_slope(i)
                 # the slope is unknown until the lock-in has settled again: the cautious gain
-                self.torque_gain[i] = self.torque_gain_min
-            elif self._rescale[i] is not None and m.t >= self.protection.hold_until[i]:
+                torque_gain[i] = g_min
+            elif rescale[i] is not None and m.t >= hold[i]:
                 # the cut's hold is over and F_hat has settled at the new adhesion: the peak
                 # creepage scales with the friction (Kalker-SHE exactly, Polach roughly), so
                 # take the target before the cut times the force ratio if that is lower
-                ln0, f0 = self._rescale[i]
-                self._rescale[i] = None
+                ln0, f0 = rescale[i]
+                rescale[i] = None
                 ratio = f_now / f0 if f0 > 0.0 else 1.0
-                if 0.0 < ratio < 1.0 / self.cut_target_factor:
+                if 0.0 < ratio < self._inv_cut:
                     # at most to a quarter: a deeper drop (a leaf film) is short, and the
                     # target must climb back when it ends
-                    ratio = max(ratio, self.rescale_floor)
-                    self._ln[i] = min(self._ln[i], ln0 + math.log(ratio))
+                    if self.rescale_floor > ratio:
+                        ratio = self.rescale_floor
+                    x = ln0 + log(ratio)
+                    if x < ln_i:
+                        ln_i = x
             else:
-                xi_now = max(obs.creepage[i], 0.1 * xs)
+                c = creep[i]
+                x = 0.1 * xs
+                xi_now = x if x > c else c
                 eta = obs.slope_elasticity(i, xi_now, 0.002)
                 if eta is not None:
-                    step = max(-1.0, min(1.0, eta - self.target_elasticity))
-                    if step > 0 and obs.creepage[i] < 0.7 * xs:
+                    x = eta - self.target_elasticity
+                    x = x if x < 1.0 else 1.0
+                    step = x if x > -1.0 else -1.0
+                    if step > 0 and c < 0.7 * xs:
                         step = 0.0  # the wheel has not reached the target yet: wait for it
-                    self._ln[i] += ts * self.adapt_rate * step
-                    slope = max(eta, 0.0) * obs.force[i] / xi_now  # dF/dxi [N]
+                    ln_i += ts * self.adapt_rate * step
+                    slope = (0.0 if 0.0 > eta else eta) * force[i] / xi_now  # dF/dxi [N]
                     gk = self.loop_gain * xs * info.wheel_radius[i] * slope / ts
-                    self.torque_gain[i] = min(self.torque_gain_max, max(self.torque_gain_min, gk))
-            self._ln[i] = min(max(self._ln[i], lo), hi)
-            self.target[i] = math.exp(self._ln[i])
-            if not self.protection.cut_now[i] and self.protection.cap[i] == math.inf:
-                self._f_slow[i] += self._a_slow * (f_now - self._f_slow[i])
-        xi = obs.creepage
-        primed = self._primed
-        for i in range(4):
-            e = (xi[i] - self.target[i]) / self.target[i]
-            if primed:
-                self._rate[i] += self._alpha * ((e - self._err[i]) / ts - self._rate[i])
-            self._err[i] = e
+                    x = gk if gk > g_min else g_min
+                    torque_gain[i] = x if x < g_max else g_max
+            if lo > ln_i:
+                ln_i = lo
+            if hi < ln_i:
+                ln_i = hi
+            ln[i] = ln_i
+            target[i] = exp(ln_i)
+            if not cut_now[i] and cap[i] == inf:
+                f_slow[i] += self._a_slow * (f_now - f_slow[i])
+        xi = creep
+        err, rate, alpha = self._err, self._rate, self._alpha
+        if self._primed:
+            for i in range(4):
+                e = (xi[i] - target[i]) / target[i]
+                rate[i] += alpha * ((e - err[i]) / ts - rate[i])
+                err[i] = e
+        else:
+            for i in range(4):
+                err[i] = (xi[i] - target[i]) / target[i]
         self._primed = True
         cmd = list(self.torque)
-        inv_rs = 1.0 / self.rate_scale
+        inv_rs = self._inv_rs
         surface = self.surface
         own = self.group_torque  # each axle's own loop state [N m]
         for group in info.groups:
             for i in group:
-                u = surface(self._err[i], self._rate[i] * inv_rs)
-                own[i] = max(0.0, own[i] + ts * self.torque_gain[i] * u)
+                u = surface(err[i], rate[i] * inv_rs)
+                x = own[i] + ts * torque_gain[i] * u
+                own[i] = x if x > 0.0 else 0.0
             # the group's command follows its driving axle, chosen among the axles no cut is
             # holding down (a protected axle must not drag the group, nor be dragged up)
-            free = [i for i in group if self.protection.cap[i] == math.inf] or list(group)
+            free = [i for i in group if cap[i] == inf] or list(group)
             k = _driver(own, xi, free, info.selection)
             shared = own[k]
             for i in group:
-                own[i] = min(own[i], shared)  # anti-windup under the shared command
-                cmd[i] = own[i]
+                x = own[i]
+                if shared < x:
+                    own[i] = x = shared  # anti-windup under the shared command
+                cmd[i] = x
         return self._finish(m, cmd, wobble)
 
     def telemetry(self) -> Sequence[float]:
