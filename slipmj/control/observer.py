@@ -114,13 +114,16 @@ class AxleObserver:
 
     def update(self, m: Measurements) -> None:
         """Take one sample; ``phase`` is then that of the torque perturbation [rad]."""
+        # Per-sample cost (issue 14): the lists and constants in locals, each filter written
+        # as the ``y += a (x - y)`` it was, one read and one write of each list item.
         info = self.info
         ts = self.ts
         a_s, a_f, a_acc = self._a_slip, self._a_f, self._a_acc
         a_l, a_hp = self._a_lock, self._a_hp
         sn, cs = math.sin(self.phase), math.cos(self.phase)
         rail = self._rail
-        if not self.primed:
+        primed = self.primed
+        if not primed:
             rail[0], rail[1] = m.omega_rail, 0.0
         else:
             al, be = self._rail_ab
@@ -130,50 +133,61 @@ class AxleObserver:
             rail[1] += be * res / ts
         om5 = rail[0]
         a_fast = self._a_fast
+        radius, rail_radius, inertia = info.wheel_radius, info.rail_radius, info.wheel_inertia
+        omega, delivered = m.omega_wheel, m.torque_delivered
+        slip, fast, accel, accel_fast = self.slip, self._fast, self.accel, self.accel_fast
+        creep, force, bias = self.creepage, self.force, self.bias
+        t_lp, w_lp, f_raw = self._t_lp, self._w_lp, self._f_raw
+        hp_f, hp_x, prev_xi, prev_f = self._hp_f, self._hp_x, self._prev_xi, self._prev_f
+        rolling, fresh, lock = self.rolling_speed, self._fresh, self._lock
+        vmin, coast, a_cal, tau_f = self.vmin, self.coast_torque, self._a_cal, self._tau_f
         for i in range(4):
-            r = info.wheel_radius[i]
-            big_r = info.rail_radius[i]
-            om = m.omega_wheel[i]
+            r = radius[i]
+            big_r = rail_radius[i]
+            om = omega[i]
             v = abs(big_r * om5)
-            vf = v if v > self.vmin else self.vmin
+            vf = v if v > vmin else vmin
             w = r * om - big_r * om5
-            tq = m.torque_delivered[i]
-            if not self.primed:
-                self.slip[i] = w
-                self._fast[i] = w
-                self.accel[i] = 0.0
-                self.accel_fast[i] = 0.0
-                self._t_lp[i] = tq
-                self._w_lp[i] = om
-                self._f_raw[i] = tq / r
-                self.force[i] = tq / r
-                self.creepage[i] = w / vf
-                self._prev_xi[i] = w / vf
-                self._prev_f[i] = tq / r
-            prev_slip = self.slip[i]
-            self.slip[i] += a_s * (w - prev_slip)
-            self.accel[i] += a_acc * ((self.slip[i] - prev_slip) / ts - self.accel[i])
-            prev_fast = self._fast[i]
-            self._fast[i] += a_fast * (w - prev_fast)
-            self.accel_fast[i] += a_fast * ((self._fast[i] - prev_fast) / ts - self.accel_fast[i])
-            self.rolling_speed[i] = vf
-            raw_xi = self.slip[i] / vf
-            if abs(tq) < self.coast_torque and abs(self.accel[i]) < 1.0 and v > 1.0:
-                self.bias[i] += self._a_cal * (raw_xi - self.bias[i])
-            self.creepage[i] = raw_xi - self.bias[i]
-            self._t_lp[i] += a_f * (tq - self._t_lp[i])
-            self._w_lp[i] += a_f * (om - self._w_lp[i])
-            j = info.wheel_inertia[i]
-            raw = (self._t_lp[i] - j * (om - self._w_lp[i]) / self._tau_f) / r
-            self._f_raw[i] += a_f * (raw - self._f_raw[i])
-            self.force[i] = self._f_raw[i]
-            hf = self._hp_f[i] = a_hp * (self._hp_f[i] + self.force[i] - self._prev_f[i])
-            hx = self._hp_x[i] = a_hp * (self._hp_x[i] + self.creepage[i] - self._prev_xi[i])
-            self._prev_xi[i] = self.creepage[i]
-            self._prev_f[i] = self.force[i]
-            if self._fresh[i]:
-                self._fresh[i] -= 1
-            lk = self._lock[i]
+            tq = delivered[i]
+            if not primed:
+                slip[i] = w
+                fast[i] = w
+                accel[i] = 0.0
+                accel_fast[i] = 0.0
+                t_lp[i] = tq
+                w_lp[i] = om
+                f_raw[i] = tq / r
+                force[i] = tq / r
+                creep[i] = w / vf
+                prev_xi[i] = w / vf
+                prev_f[i] = tq / r
+            prev_slip = slip[i]
+            s = prev_slip + a_s * (w - prev_slip)
+            slip[i] = s
+            acc = accel[i] + a_acc * ((s - prev_slip) / ts - accel[i])
+            accel[i] = acc
+            prev_fast = fast[i]
+            x = prev_fast + a_fast * (w - prev_fast)
+            fast[i] = x
+            accel_fast[i] += a_fast * ((x - prev_fast) / ts - accel_fast[i])
+            rolling[i] = vf
+            raw_xi = s / vf
+            b = bias[i]
+            if abs(tq) < coast and abs(acc) < 1.0 and v > 1.0:
+                b = bias[i] = b + a_cal * (raw_xi - b)
+            xi = creep[i] = raw_xi - b
+            tl = t_lp[i] = t_lp[i] + a_f * (tq - t_lp[i])
+            wl = w_lp[i] = w_lp[i] + a_f * (om - w_lp[i])
+            raw = (tl - inertia[i] * (om - wl) / tau_f) / r
+            f = f_raw[i] = f_raw[i] + a_f * (raw - f_raw[i])
+            force[i] = f
+            hf = hp_f[i] = a_hp * (hp_f[i] + f - prev_f[i])
+            hx = hp_x[i] = a_hp * (hp_x[i] + xi - prev_xi[i])
+            prev_xi[i] = xi
+            prev_f[i] = f
+            if fresh[i]:
+                fresh[i] -= 1
+            lk = lock[i]
             lk[0] += a_l * (hf * sn - lk[0])
             lk[1] += a_l * (hf * cs - lk[1])
             lk[2] += a_l * (hx * sn - lk[2])
