@@ -284,44 +284,77 @@ class Protection:
         xi_target: list[float],
     ) -> list[float]:
         """The four commands after cuts, overspeed and envelope (anti-windup) limits."""
+        # Per-sample cost (issue 14): lists and constants in locals; the clamps written as
+        # the comparisons max/min make (max(a, b): b if b > a else a; min: b if b < a else a; NaN and
+        # signed zeros come out as from the builtins).
         info = self.info
         out = list(command)
         t = m.t
+        cut_now, hold, cap, cuts, limited = (
+            self.cut_now,
+            self.hold_until,
+            self.cap,
+            self.cuts,
+            self.limited,
+        )
+        accel, force = obs.accel, obs.force
+        radius = info.wheel_radius
+        depth = self.cut_depth
+        w_max = info.max_wheel_speed
+        taper = 0.98 * w_max
+        omega, available, delivered = m.omega_wheel, m.torque_available, m.torque_delivered
+        margin, t_max, kick = self.windup_margin, info.torque_max, self.cut_kick
+        inf = math.inf
         for i in range(4):
-            self.cut_now[i] = False
-            if t < self.hold_until[i]:
+            cut_now[i] = False
+            if t < hold[i]:
                 # one cut per episode, given cut_hold to act; while the slip still grows the
                 # cap follows the force estimate down (it lags the contact by its filters)
-                if obs.accel[i] > 0.0:
-                    level = (1.0 - self.cut_depth) * info.wheel_radius[i] * max(obs.force[i], 0)
-                    self.cap[i] = min(self.cap[i], level)
+                if accel[i] > 0.0:
+                    f = force[i]
+                    level = (1.0 - depth) * radius[i] * (0 if 0 > f else f)
+                    if level < cap[i]:
+                        cap[i] = level
             elif self.sliding(obs, i, xi_target[i]):
-                self.cuts[i] += 1
-                level = (1.0 - self.cut_depth) * info.wheel_radius[i] * max(obs.force[i], 0.0)
+                cuts[i] += 1
+                f = force[i]
+                level = (1.0 - depth) * radius[i] * (0.0 if 0.0 > f else f)
                 # the estimate lags the contact: at once also cut by cut_ratio of the command
-                self.cap[i] = min(self.cap[i], level, out[i] * (1.0 - self.cut_ratio))
-                self.hold_until[i] = t + self.cut_hold
-                self.cut_now[i] = True
-            elif self.cap[i] < math.inf:
-                self.cap[i] += self.cut_release * m.sample_period
-                if self.cap[i] >= out[i]:
-                    self.cap[i] = math.inf
-            x = min(out[i], self.cap[i])
-            w_max = info.max_wheel_speed
-            om = abs(m.omega_wheel[i])
-            if om > 0.98 * w_max:  # taper to zero between 98 % and 100 % of the limit
-                x *= max(0.0, (w_max - om) / (0.02 * w_max))
-            avail = m.torque_available[i] + self.windup_margin
-            x = max(-avail, min(avail, x))
-            x = max(-info.torque_max, min(info.torque_max, x))
-            self.limited[i] = x
-            if self.cut_kick > 0.0 and self.cap[i] < math.inf:
+                c = cap[i]
+                if level < c:
+                    c = level
+                x = out[i] * (1.0 - self.cut_ratio)
+                cap[i] = x if x < c else c
+                hold[i] = t + self.cut_hold
+                cut_now[i] = True
+            elif cap[i] < inf:
+                cap[i] += self.cut_release * m.sample_period
+                if cap[i] >= out[i]:
+                    cap[i] = inf
+            x = out[i]
+            c = cap[i]
+            if c < x:
+                x = c
+            om = abs(omega[i])
+            if om > taper:  # taper to zero between 98 % and 100 % of the limit
+                q = (w_max - om) / (0.02 * w_max)
+                x *= q if q > 0.0 else 0.0
+            avail = available[i] + margin
+            x = x if x < avail else avail  # max(-avail, min(avail, x))
+            x = x if x > -avail else -avail
+            x = x if x < t_max else t_max
+            x = x if x > -t_max else -t_max
+            limited[i] = x
+            if kick > 0.0 and c < inf:
                 # the drive lags the cap (its torque rise): command below the cap by
                 # cut_kick x the delivered torque's excess, so the torque is down in a few
                 # samples instead of a few rise times (never below 0, never above the cap;
                 # the loops' anti-windup sees ``limited``, not this)
-                excess = m.torque_delivered[i] - self.cap[i]
+                excess = delivered[i] - c
                 if excess > 0.0:
-                    x = max(0.0, min(x, self.cap[i] - self.cut_kick * excess))
+                    q = c - kick * excess
+                    if q < x:
+                        x = q
+                    x = x if x > 0.0 else 0.0
             out[i] = x
         return out
