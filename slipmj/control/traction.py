@@ -144,14 +144,18 @@ class _SlipLoop:
     def _finish(self, m: Measurements, group_cmd: list[float], dither: float = 0.0) -> list[float]:
         out = self.protection.limit(m, self.obs, group_cmd, self.target)
         lim = self.protection.limited
+        own = self.group_torque
         # anti-windup: a loop's integrator never sits above what its axles can get
         for g in self.info.groups:
-            top = max(lim[i] for i in g)
+            top = lim[g[0]]  # max() over the group, written out (the same comparisons)
+            for i in g[1:]:
+                if lim[i] > top:
+                    top = lim[i]
             for i in g:
-                if self.group_torque[i] > top:
-                    self.group_torque[i] = top
+                if own[i] > top:
+                    own[i] = top
         if dither:  # the perturbation rides on top, at least 0.5 N m x its relative size
-            out = [x + dither * max(abs(x), 0.5) for x in out]
+            out = [x + dither * (0.5 if 0.5 > abs(x) else abs(x)) for x in out]
         self.command = out
         return out
 
@@ -180,22 +184,25 @@ class PiController(_SlipLoop):
         super().reset(info, torque)
         self.target = [self.slip_target] * 4
         self._prev_e = [0.0] * 4
+        self._uncontrolled = [i for i in range(4) if not any(i in g for g in info.groups)]
 
     def update(self, m: Measurements) -> Sequence[float]:
         self.obs.update(m)
         ts = m.sample_period
         xi = self.obs.creepage
         cmd = [0.0] * 4
-        for g in self.info.groups:
-            k = group_driver(xi, g, self.info.selection)
+        info = self.info
+        own, prev_e = self.group_torque, self._prev_e
+        for g in info.groups:
+            k = group_driver(xi, g, info.selection) if len(g) > 1 else g[0]
             e = self.slip_target - xi[k]
             # incremental (velocity) form: no separate integrator to wind up
-            d = self.kp * (e - self._prev_e[g[0]]) + self.ki * ts * e
-            self._prev_e[g[0]] = e
+            d = self.kp * (e - prev_e[g[0]]) + self.ki * ts * e
+            prev_e[g[0]] = e
             for i in g:
-                self.group_torque[i] = max(0.0, self.group_torque[i] + d)
-                cmd[i] = self.group_torque[i]
-        for i in range(4):
-            if not any(i in g for g in self.info.groups):
-                cmd[i] = self.torque[i]
+                x = own[i] + d
+                own[i] = x = x if x > 0.0 else 0.0  # max(0.0, x)
+                cmd[i] = x
+        for i in self._uncontrolled:
+            cmd[i] = self.torque[i]
         return self._finish(m, cmd)
