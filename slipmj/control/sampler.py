@@ -39,6 +39,9 @@ from slipmj.control.traction import (
 from slipmj.errors import InputError
 from slipmj.motor import MotorEnvelope
 
+_new_tuple = tuple.__new__  # a NamedTuple made without its Python-level __new__
+_finite = math.isfinite
+
 CONTROLLERS: dict[str, Callable[..., TractionController]] = {
     "fuzzy": FuzzyController,
     "pi": PiController,
@@ -123,30 +126,45 @@ class Sampler:
         self._meas = (*state.omega_wheel, state.omega_rail)
 
     def __call__(self, t: float, state: PlantState) -> list[float]:
-        speeds = self.encoders.read((*state.omega_wheel, state.omega_rail))
-        om = speeds[:4]
-        om5 = speeds[4]
+        # Per-sample cost (issue 14): the Measurements tuple made without NamedTuple's
+        # keyword __new__, the four-element loops written out.
+        om_true = state[0]
+        w1, w2, w3, w4, om5 = self.encoders.read((*om_true, state[1]))
+        info = self.info
         if self.rail_speed == "wheels":  # a locomotive: the least-slipping wheel's speed
-            om5 = min(
-                self.info.wheel_radius[i] * om[i] / self.info.rail_radius[i] for i in range(4)
-            )
-        m = Measurements(
-            t=t,
-            sample_period=self.info.sample_period,
-            omega_wheel=tuple(om),  # type: ignore[arg-type]
-            omega_rail=om5,
-            torque_command=tuple(self.command),  # type: ignore[arg-type]
-            torque_delivered=tuple(float(x) for x in state.torque),  # type: ignore[arg-type]
-            torque_available=self.actuator.available(om),
+            r, big_r = info.wheel_radius, info.rail_radius
+            om5 = min(r[i] * w / big_r[i] for i, w in enumerate((w1, w2, w3, w4)))
+        om = (w1, w2, w3, w4)
+        d1, d2, d3, d4 = state[2]
+        m = _new_tuple(
+            Measurements,
+            (
+                t,
+                info.sample_period,
+                om,
+                om5,
+                tuple(self.command),
+                (float(d1), float(d2), float(d3), float(d4)),
+                self.actuator.available(om),
+                None,
+            ),
         )
         out = self.controller.update(m)
         cmd = [float(x) for x in out]
-        if len(cmd) != 4 or not all(math.isfinite(x) for x in cmd):
+        if len(cmd) != 4 or not (
+            _finite(cmd[0]) and _finite(cmd[1]) and _finite(cmd[2]) and _finite(cmd[3])
+        ):
             raise InputError("controller", "update()", out, "4 finite torques [N m]")
-        cmd = [max(-self.info.torque_max, min(self.info.torque_max, x)) for x in cmd]
+        hi = info.torque_max
+        lo = -hi
+        # max(lo, min(hi, x)) per command, as the builtins compare
+        for i in range(4):
+            x = cmd[i]
+            x = x if x < hi else hi
+            cmd[i] = x if x > lo else lo
         self.command = cmd
-        self._meas = (*om, om5)
-        return self.actuator.apply(cmd, state.omega_wheel)
+        self._meas = (w1, w2, w3, w4, om5)
+        return self.actuator.apply(cmd, om_true)
 
     def telemetry(self) -> tuple[float, ...]:
         own = tuple(float(x) for x in self.controller.telemetry())
