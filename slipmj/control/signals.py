@@ -161,40 +161,47 @@ class Encoders:
 
     def read(self, omega: Sequence[float]) -> tuple[float, ...]:
         """Speeds (5) [rad/s] as measured now, from the true speeds ``omega`` (5)."""
+        # Per-sample cost (issue 14): the state lists and constants in locals.
         ts = self.ts
         step = self._step
+        count = self._count
         mt = self.spec.method == "MT"
         res = self.spec.timer_resolution
+        noisy = self._noisy
+        theta, last, counts = self._theta, self._last_true, self._counts
+        edge_t, speed = self._edge_t, self._speed
+        floor = math.floor
         t0 = self._t
         self._t += ts
         out = []
         for i in range(5):
             w = float(omega[i])
-            th0 = self._theta[i]
-            th1 = th0 + 0.5 * ts * (w + self._last_true[i])
-            self._theta[i] = th1
-            self._last_true[i] = w
-            if not self._count:
-                out.append(self._noisy(w))
+            th0 = theta[i]
+            th1 = th0 + 0.5 * ts * (w + last[i])
+            theta[i] = th1
+            last[i] = w
+            if not count:
+                out.append(noisy(w))
                 continue
-            c = math.floor(th1 / step)
+            c = floor(th1 / step)
             if not mt:
-                out.append(self._noisy((c - self._counts[i]) * step / ts))
-                self._counts[i] = c
+                out.append(noisy((c - counts[i]) * step / ts))
+                counts[i] = c
                 continue
-            if c != self._counts[i] and th1 != th0:
+            if c != counts[i] and th1 != th0:
                 # the time the last edge was crossed (linear within the sample), latched
                 edge = c * step if th1 > th0 else (c + 1) * step
                 te = t0 + ts * (edge - th0) / (th1 - th0)
                 te = round(te / res) * res
-                dt = te - self._edge_t[i]
+                dt = te - edge_t[i]
                 if dt > 0:
-                    self._speed[i] = (c - self._counts[i]) * step / dt
-                self._counts[i] = c
-                self._edge_t[i] = te
-            out.append(self._noisy(self._speed[i]))
-        self._queue.append(tuple(out))
-        return self._queue[0]
+                    speed[i] = (c - counts[i]) * step / dt
+                counts[i] = c
+                edge_t[i] = te
+            out.append(noisy(speed[i]))
+        queue = self._queue
+        queue.append(tuple(out))
+        return queue[0]
 
 
 class Actuator:
@@ -226,8 +233,11 @@ class Actuator:
         a = self._a
         out = self.output
         env = self.envelope
+        # an ideal source's limit() returns the command itself: skip the call
+        limit = None if type(env) is MotorEnvelope and not env.enabled else env.limit
         for i in range(4):
             x = out[i] + a * (float(command[i]) - out[i])
             # flush to zero: a decaying lag reaches subnormal floats, 100x slower arithmetic
-            out[i] = env.limit(x if abs(x) > 1e-12 else 0.0, omega_wheel[i])
+            x = x if abs(x) > 1e-12 else 0.0
+            out[i] = x if limit is None else limit(x, omega_wheel[i])
         return list(out)
