@@ -210,8 +210,10 @@ class AxleObserver:
         if mag2 <= (min_excitation * xi_ref) ** 2:
             return None
         # F_hat floored at 2 N: at zero torque the ratio is meaningless, the slope is not
-        eta = (fs * xs + fc * xc) / mag2 * xi_ref / max(self.force[i], 2.0)
-        eta = max(-2.0, min(2.0, eta))
+        f = self.force[i]
+        eta = (fs * xs + fc * xc) / mag2 * xi_ref / (2.0 if 2.0 > f else f)  # max(f, 2.0)
+        eta = eta if eta < 2.0 else 2.0  # max(-2.0, min(2.0, eta)), as the builtins compare
+        eta = eta if eta > -2.0 else -2.0
         self.elasticity[i] = eta
         return eta
 

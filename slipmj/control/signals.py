@@ -167,7 +167,8 @@ class Encoders:
         count = self._count
         mt = self.spec.method == "MT"
         res = self.spec.timer_resolution
-        noisy = self._noisy
+        # _noisy() is the identity without noise: call it only with
+        noisy = self._noisy if self.spec.noise else None
         theta, last, counts = self._theta, self._last_true, self._counts
         edge_t, speed = self._edge_t, self._speed
         floor = math.floor
@@ -181,11 +182,12 @@ class Encoders:
             theta[i] = th1
             last[i] = w
             if not count:
-                out.append(noisy(w))
+                out.append(w if noisy is None else noisy(w))
                 continue
             c = floor(th1 / step)
             if not mt:
-                out.append(noisy((c - counts[i]) * step / ts))
+                x = (c - counts[i]) * step / ts
+                out.append(x if noisy is None else noisy(x))
                 counts[i] = c
                 continue
             if c != counts[i] and th1 != th0:
@@ -198,7 +200,7 @@ class Encoders:
                     speed[i] = (c - counts[i]) * step / dt
                 counts[i] = c
                 edge_t[i] = te
-            out.append(noisy(speed[i]))
+            out.append(speed[i] if noisy is None else noisy(speed[i]))
         queue = self._queue
         queue.append(tuple(out))
         return queue[0]
