@@ -44,6 +44,8 @@ from slipmj.control.signals import Measurements, RigInfo
 from slipmj.control.traction import OpenLoop
 from slipmj.scenarios.events import DemandProfile
 
+_new_tuple = tuple.__new__  # a NamedTuple made without its Python-level __new__
+
 RAIL_ACCEL_FILTER = 0.02
 """[s] time constant of the low-pass on the measured rail acceleration (encoder-difference
 noise is ~(count / Ts) / Ts at 1 kHz; the rail's deceleration changes over ~0.1 s)."""
@@ -133,21 +135,30 @@ class MirroredBrake:
         mag = -d
         acc = self._acc
         om, tq, cmd, avail = [], [], [], []
+        omega, delivered, command, available = (
+            m.omega_wheel,
+            m.torque_delivered,
+            m.torque_command,
+            m.torque_available,
+        )
         for i in range(4):
             k = info.rail_radius[i] / info.wheel_radius[i]
-            om.append(2.0 * k * om5 - m.omega_wheel[i])
-            tq.append(-m.torque_delivered[i] + 2.0 * info.wheel_inertia[i] * k * acc)
-            cmd.append(-m.torque_command[i])
-            avail.append(min(m.torque_available[i], mag))
-        mirrored = m._replace(
-            omega_wheel=tuple(om),
-            torque_command=tuple(cmd),
-            torque_delivered=tuple(tq),
-            torque_available=tuple(avail),
-            torque_demand=(mag,) * 4,
+            om.append(2.0 * k * om5 - omega[i])
+            tq.append(-delivered[i] + 2.0 * info.wheel_inertia[i] * k * acc)
+            cmd.append(-command[i])
+            a = available[i]
+            avail.append(mag if mag < a else a)  # min(a, mag), as the builtin compares
+        # m._replace(...) without namedtuple's Python-level _replace (per-sample cost)
+        mirrored = _new_tuple(
+            Measurements,
+            (m[0], m[1], tuple(om), m[3], tuple(cmd), tuple(tq), tuple(avail), (mag,) * 4),
         )
-        out = self.inner.update(mirrored)
-        return _no_reverse([-min(max(float(x), 0.0), mag) for x in out], m.omega_wheel)
+        out = []
+        for x in self.inner.update(mirrored):
+            x = float(x)
+            x = 0.0 if 0.0 > x else x  # -min(max(x, 0.0), mag)
+            out.append(-(mag if mag < x else x))
+        return _no_reverse(out, omega)
 
     def telemetry(self) -> Sequence[float]:
         return (*tuple(self.inner.telemetry()), self._d)
