@@ -96,8 +96,9 @@ def _old_package(ref: str, folder: Path) -> dict:
 
 
 def _swap_out() -> dict:
-    out = {k: sys.modules.pop(k) for k in list(sys.modules) if k.split(".")[:2] == ["slipmj", "control"]}
-    return out
+    """Take the ``slipmj.control`` modules out of sys.modules; returns them."""
+    mine = [k for k in sys.modules if k.split(".")[:2] == ["slipmj", "control"]]
+    return {k: sys.modules.pop(k) for k in mine}
 
 
 def _swap_in(mods: dict) -> None:

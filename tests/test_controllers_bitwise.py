@@ -5,9 +5,10 @@ Each case runs a short closed-loop simulation and records every controller sampl
 plant's state handed to the sampler, the four commands it returned and its telemetry right
 after. The SHA-256 of those arrays (float64, little endian) and of every recorded series is
 compared with ``tests/data/controller_fingerprints.json``. The file was written by this
-module (``python tests/test_controllers_bitwise.py --write``) from main's controllers at
-commit 4e69fb5, before any change here, so the expected values come from the old code, not
-from the code under test. A mismatch says which array differs; when the sampler's inputs
+module (``python tests/test_controllers_bitwise.py --write 4e69fb5``) from main's
+controllers at commit 4e69fb5, before any change here, loaded from git as a separate copy of
+the package (benchmarks/bench_controller.py), so the expected values come from the old code,
+not from the code under test. A mismatch says which array differs; when the sampler's inputs
 already differ the plant (not the controller) moved.
 
 Cases: the paper's controller (``paper-fuzzy``) in every mechanism and both selections, with
@@ -185,6 +186,94 @@ def fingerprint(case: str, folder: Path) -> dict[str, str]:
     return out
 
 
+# SlipController on its own (its public update(), not a run), over pseudo-random speeds that
+# reach the surface's edges, the standstill floor, negative speeds and the torque limits:
+# shapes the shipped scenarios do not use (odd, overlapping and reversed groups, unequal rail
+# radii, a surface that is not a CompiledSurface, no rate filter), and a reset half-way.
+UNIT_CASES: dict[str, tuple[tuple[tuple[int, ...], ...], dict]] = {
+    "unit:axle": (((0,), (1,), (2,), (3,)), {}),
+    "unit:bogie-largest": (((0, 1), (2, 3)), {"selection": "largest-slip"}),
+    "unit:vehicle-unequal-rails": (
+        ((0, 1, 2, 3),),
+        {"rail_radii": [0.3, 0.31, 0.29, 0.3], "wheel_radii": [0.06, 0.061, 0.059, 0.056]},
+    ),
+    "unit:odd-groups": (((0, 2), (3, 1)), {"torque_max": 4.0, "torque_min": 1.0}),
+    "unit:overlapping": (((0, 1), (1, 2), (3,)), {"rate_filter_time": 0.0}),
+    "unit:reversed-largest": (((3, 2, 1, 0),), {"selection": "largest-slip"}),
+    "unit:schedule-bogie": (
+        ((0, 1), (2, 3)),
+        {
+            "slip_target_schedule": [
+                ([0.5, 3.0, 40.0, 200.0], [1.2e-3, 1.0e-3, 2.0e-3, 4.0e-3]),
+                ([0.5, 3.0, 40.0, 200.0], [1.1e-3, 1.0e-3, 2.0e-3, 4.0e-3]),
+                ([1.0, 30.0], [1.0e-3, 3.0e-3]),
+                ([1.0, 30.0], [9.0e-4, 3.0e-3]),
+            ]
+        },
+    ),
+    "unit:wrapped-surface": (((0,), (1,), (2, 3)), {"surface": "wrapped"}),
+    "unit:none": ((), {}),
+}
+
+
+def unit_fingerprint(case: str) -> dict[str, str]:
+    """SHA-256 of the commands and telemetry after every update() of one unit case (made
+    with whatever ``slipmj.control`` is imported now: the writer swaps in the old one)."""
+    import random
+
+    mechanisms = importlib.import_module("slipmj.control.mechanisms")
+    groups, options = UNIT_CASES[case]
+    options = dict(options)
+    if options.get("surface") == "wrapped":
+        shipped = mechanisms.load_surface()
+        options["surface"] = lambda e, r: shipped(e, r)  # a callable, not a CompiledSurface
+    args = dict(wheel_radii=0.06, rail_radii=0.3, slip_target=1.0e-3, initial_torque=3.0)
+    args.update(options)
+    c = mechanisms.SlipController(groups, **args)
+    rng = random.Random(14)
+    commands, telemetry = [], []
+    w5 = 12.0
+    for n in range(3000):
+        if n == 1700:
+            c.reset([2.0, 2.5, 3.0, 3.5])
+        kind = rng.random()
+        if kind < 0.02:
+            w5 = 0.0  # standstill: the creepage's floor
+        elif kind < 0.04:
+            w5 = -rng.uniform(0.0, 5.0)
+        else:
+            w5 = abs(w5) * rng.uniform(0.98, 1.03) + 0.05
+        scale = rng.choice((1e-4, 1e-3, 1e-2, 0.3))
+        wheels = [5.0 * w5 * (1.0 + rng.gauss(1e-3, scale)) for _ in range(4)]
+        commands.append(c.update(n * 1e-3, wheels, w5))
+        telemetry.append(c.telemetry())
+    return {"commands": _digest(commands), "telemetry": _digest(telemetry)}
+
+
+@pytest.mark.parametrize("case", sorted(UNIT_CASES))
+def test_slip_controller_update_bit_identical(case):
+    expected = _expected()[case]
+    got = unit_fingerprint(case)
+    differ = [k for k in sorted(expected) if got[k] != expected[k]]
+    assert not differ, f"{case}: these arrays differ from the old controller's: {differ}"
+
+
+def test_sample_is_update_on_the_plant_state():
+    # the plant's form (sample(t, state), no float() conversions) gives update()'s numbers
+    from slipmj.control import make_controller
+    from slipmj.plant import SampleState
+
+    kw = dict(wheel_radii=0.06, rail_radii=0.3, slip_target=1.0e-3, initial_torque=3.0)
+    a, b = make_controller("bogie", **kw), make_controller("bogie", **kw)
+    for n in range(200):
+        w5 = 12.0 + 0.01 * n
+        wheels = (60.0 + 0.02 * n, 60.1, 60.0 + 0.05 * n, 60.3 - 0.01 * n)
+        assert a.update(n * 1e-3, wheels, w5) == b.sample(
+            n * 1e-3, SampleState(wheels, w5, (0.0,) * 4)
+        )
+        assert a.telemetry() == b.telemetry()
+
+
 def _expected() -> dict[str, dict[str, str]]:
     return json.loads(DATA.read_text())
 
@@ -198,17 +287,25 @@ def test_controller_outputs_bit_identical(case, tmp_path):
     assert not differ, f"{case}: these arrays differ from the old controllers' run: {differ}"
 
 
-def _write() -> None:
+def _write(old: str) -> None:
+    """Write the fingerprints from the controllers at git ``old`` (benchmarks/
+    bench_controller.py loads them as a separate copy of slipmj.control)."""
     import tempfile
 
+    sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "benchmarks"))
+    from bench_controller import _old_package, using
+
     with tempfile.TemporaryDirectory() as folder:
-        table = {case: fingerprint(case, Path(folder)) for case in sorted(CASES)}
+        modules = _old_package(old, Path(folder))
+        with using(modules):
+            table = {case: fingerprint(case, Path(folder)) for case in sorted(CASES)}
+            table.update({case: unit_fingerprint(case) for case in sorted(UNIT_CASES)})
     DATA.parent.mkdir(exist_ok=True)
     DATA.write_text(json.dumps(table, indent=1, sort_keys=True) + "\n")
-    print(f"wrote {DATA} ({len(table)} cases)")
+    print(f"wrote {DATA} ({len(table)} cases, from the controllers at {old})")
 
 
 if __name__ == "__main__":
-    if sys.argv[1:] != ["--write"]:
-        sys.exit("usage: python tests/test_controllers_bitwise.py --write")
-    _write()
+    if len(sys.argv) != 3 or sys.argv[1] != "--write":
+        sys.exit("usage: python tests/test_controllers_bitwise.py --write GIT_REF (4e69fb5)")
+    _write(sys.argv[2])

@@ -287,8 +287,8 @@ class Protection:
     ) -> list[float]:
         """The four commands after cuts, overspeed and envelope (anti-windup) limits."""
         # Per-sample cost (issue 14): lists and constants in locals; the clamps written as
-        # the comparisons max/min make (max(a, b): b if b > a else a; min: b if b < a else a; NaN and
-        # signed zeros come out as from the builtins).
+        # the comparisons max/min make (max(a, b): b if b > a else a; min(a, b): b if b < a
+        # else a), so NaN and signed zeros come out as from the builtins.
         info = self.info
         out = list(command)
         t = m.t
