@@ -215,8 +215,11 @@ class FuzzyController(_SlipLoop):
                 own[i] = x if x > 0.0 else 0.0
             # the group's command follows its driving axle, chosen among the axles no cut is
             # holding down (a protected axle must not drag the group, nor be dragged up)
-            free = [i for i in group if cap[i] == inf] or list(group)
-            k = _driver(own, xi, free, info.selection)
+            if len(group) == 1:  # its own driver, cut or not (what _driver returns)
+                k = group[0]
+            else:
+                free = [i for i in group if cap[i] == inf] or list(group)
+                k = _driver(own, xi, free, info.selection)
             shared = own[k]
             for i in group:
                 x = own[i]

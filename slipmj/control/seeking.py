@@ -153,9 +153,15 @@ class PeakSeekingController(_SlipLoop):
         own = self.group_torque
         cmd = list(self.torque)
         xi = self.obs.creepage
+        cap = self.protection.cap
         for group in self.info.groups:
-            free = [i for i in group if self.protection.cap[i] == math.inf] or list(group)
-            k = _driver(own, xi, free, self.info.selection)
+            if len(group) == 1:  # its own driver, cut or not (what _driver returns)
+                k = group[0]
+            else:
+                free = [i for i in group if cap[i] == math.inf] or list(group)
+                k = _driver(own, xi, free, self.info.selection)
+            top = own[k]
             for i in group:
-                cmd[i] = min(own[i], own[k])
+                x = own[i]
+                cmd[i] = top if top < x else x  # min(own[i], own[k]), as the builtin compares
         return self._finish(m, cmd)

@@ -155,7 +155,10 @@ class _SlipLoop:
                 if own[i] > top:
                     own[i] = top
         if dither:  # the perturbation rides on top, at least 0.5 N m x its relative size
-            out = [x + dither * (0.5 if 0.5 > abs(x) else abs(x)) for x in out]
+            for i in range(len(out)):
+                x = out[i]
+                a = abs(x)
+                out[i] = x + dither * (0.5 if 0.5 > a else a)  # max(abs(x), 0.5)
         self.command = out
         return out
 
