@@ -274,6 +274,26 @@ def test_sample_is_update_on_the_plant_state():
         assert a.telemetry() == b.telemetry()
 
 
+def test_a_pickled_controller_goes_on_from_the_same_state():
+    # the compiled sample lives in closures: pickling keeps the settings and the state
+    import copy
+    import pickle
+
+    from slipmj.control import make_controller
+
+    kw = dict(wheel_radii=0.06, rail_radii=0.3, slip_target=1.0e-3, initial_torque=3.0)
+    a = make_controller("bogie", selection="largest-slip", **kw)
+    for n in range(50):
+        a.update(n * 1e-3, (60.1 + 0.01 * n, 60.05, 60.2, 60.0 + 0.02 * n), 12.0)
+    b = pickle.loads(pickle.dumps(a))
+    c = copy.deepcopy(a)
+    assert b.telemetry() == a.telemetry() == c.telemetry()
+    for n in range(50, 120):
+        args = (n * 1e-3, (60.1 + 0.01 * n, 60.05, 60.2 - 0.01 * n, 60.0 + 0.02 * n), 12.0)
+        assert a.update(*args) == b.update(*args) == c.update(*args)
+        assert a.telemetry() == b.telemetry() == c.telemetry()
+
+
 def _expected() -> dict[str, dict[str, str]]:
     return json.loads(DATA.read_text())
 

@@ -190,10 +190,28 @@ class SlipController:
         # the sample as straight-line code over closure variables (slipmj.control.unrolled:
         # the same operations as a loop over the axles, a third of its cost); the instance's
         # ``update`` is that closure, ``sample(t, state)`` the plant's form of it
-        closures = bind_sample(self, self._schedule)
-        self.update, self.sample, self._reset, self._telemetry = closures[:4]
-        self._inverse_targets, self._time = closures[4:]
+        self._bind()
         self.reset(per_axle("initial_torque", initial_torque, self._torque))
+
+    _CLOSURES = ("update", "sample", "_reset", "_telemetry", "_inverse_targets", "_time")
+    _CLOSURES += ("_save", "_restore")
+
+    def _bind(self) -> None:
+        for name, fn in zip(self._CLOSURES, bind_sample(self, self._schedule), strict=True):
+            setattr(self, name, fn)
+
+    def __getstate__(self) -> dict:
+        # closures do not pickle: the settings and the per-sample state's values do
+        state = {k: v for k, v in vars(self).items() if k not in self._CLOSURES}
+        state["_sample_state"] = self._save()
+        return state
+
+    def __setstate__(self, state: dict) -> None:
+        state = dict(state)
+        values = state.pop("_sample_state")
+        vars(self).update(state)
+        self._bind()
+        self._restore(values)
 
     def _torque(self, key: str, value) -> float:
         try:

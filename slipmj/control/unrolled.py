@@ -134,7 +134,14 @@ def bind(R1, R2, R3, R4, Q1, Q2, Q3, Q4, X1, X2, X3, X4, I1, I2, I3, I4, vmin, t
     def last_time():
         return time
 
-    return update, sample, reset, telemetry, inverse_targets, last_time
+    def save():
+        return ({state},)
+
+    def restore(values):
+        nonlocal {state}
+        ({state},) = values
+
+    return update, sample, reset, telemetry, inverse_targets, last_time, save, restore
 """
 
 
@@ -206,8 +213,9 @@ def _factory(groups, least_slip, shared_rail, scheduled, inline):
 
 
 def bind_sample(controller, schedule) -> tuple:
-    """The closures (update, sample, reset, telemetry, inverse_targets, last_time) of one
-    :class:`~slipmj.control.mechanisms.SlipController`, from its checked constants."""
+    """The closures (update, sample, reset, telemetry, inverse_targets, last_time, save,
+    restore) of one :class:`~slipmj.control.mechanisms.SlipController`, from its checked
+    constants; save() and restore(values) get and set the whole per-sample state."""
     c = controller
     groups = c.groups
     surface = c.surface
