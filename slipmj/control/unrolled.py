@@ -28,6 +28,7 @@ The generated source of a shape is :func:`sample_source` (readable; print it).
 
 from __future__ import annotations
 
+import math
 from functools import lru_cache
 
 from slipmj.control.controller_settings import interp_clamped
@@ -71,17 +72,25 @@ _LOOK = """\
             fr = fr_max
         else:
             fr = (r - r_lo) * r_scale
-        a = int(fe)
-        if a > a_max:
-            a = a_max
-        b = int(fr)
-        if b > b_max:
-            b = b_max
-        ae = fe - a
-        z0, d0, z1, d1 = cells[a][b]
-        lo = z0 + d0 * ae
-        u = lo + (z1 + d1 * ae - lo) * (fr - b)
+        if not (fa{n} <= fe < fa_end{n} and fb{n} <= fr < fb_end{n}):
+            a = int(fe)
+            if a > a_max:
+                a = a_max
+            b = int(fr)
+            if b > b_max:
+                b = b_max
+            z0_{n}, d0_{n}, z1_{n}, d1_{n} = cells[a][b]
+            fa{n} = float(a)
+            fa_end{n} = a + 1.0 if a < a_max else inf
+            fb{n} = float(b)
+            fb_end{n} = b + 1.0 if b < b_max else inf
+        ae = fe - fa{n}
+        lo = z0_{n} + d0_{n} * ae
+        u = lo + (z1_{n} + d1_{n} * ae - lo) * (fr - fb{n})
 """
+# the cell a look-up site used last: [fa, fa_end) x [fb, fb_end) in grid units, where int()
+# and the edge clamp give that cell (the last row and column reach to inf), and its numbers
+_SITE = ("fa{n}", "fa_end{n}", "fb{n}", "fb_end{n}", "z0_{n}", "d0_{n}", "z1_{n}", "d1_{n}")
 _CALL = """\
         u = surface({e}, {rate} * irs)
 """
@@ -95,7 +104,8 @@ _TORQUE = """\
 _TEMPLATE = """\
 def bind(R1, R2, R3, R4, Q1, Q2, Q3, Q4, X1, X2, X3, X4, I1, I2, I3, I4, vmin, ts, alpha,
          irs, step, t_min, t_max, surface, cells, e_lo, e_hi, e_scale, fe_max, a_max, r_lo,
-         r_hi, r_scale, fr_max, b_max, schedule, interp, nan):
+         r_hi, r_scale, fr_max, b_max, schedule, interp, nan, inf):
+{sites_init}
     x1 = x2 = x3 = x4 = E1 = E2 = E3 = E4 = D1 = D2 = D3 = D4 = 0.0
     T1 = T2 = T3 = T4 = U1 = U2 = U3 = U4 = K1 = K2 = K3 = K4 = 0.0
     primed = False
@@ -112,7 +122,7 @@ def bind(R1, R2, R3, R4, Q1, Q2, Q3, Q4, X1, X2, X3, X4, I1, I2, I3, I4, vmin, t
         time = nan
 
     def update(t, omega_wheel, omega_rail):
-        nonlocal {state}
+        nonlocal {state}{sites}
         w5 = float(omega_rail)
         o1 = float(omega_wheel[0])
         o2 = float(omega_wheel[1])
@@ -120,7 +130,7 @@ def bind(R1, R2, R3, R4, Q1, Q2, Q3, Q4, X1, X2, X3, X4, I1, I2, I3, I4, vmin, t
         o4 = float(omega_wheel[3])
 {body}
     def sample(t, state):
-        nonlocal {state}
+        nonlocal {state}{sites}
         o1, o2, o3, o4 = state[0]
         w5 = state[1]
 {body}
@@ -167,11 +177,12 @@ def _body(
     out.append("        E1, E2, E3, E4 = e1, e2, e3, e4\n")
     out.append("        primed = True\n        time = t\n")
     look = _LOOK if inline else _CALL
+    site = 0
     better = "<" if least_slip else ">"
     for group in groups:
         k = group[0] + 1
         if len(group) == 1:
-            out.append(look.format(e=f"e{k}", rate=f"D{k}"))
+            out.append(look.format(e=f"e{k}", rate=f"D{k}", n=site))
             driver = f"{float(k)!r}"
         else:  # the group's first extreme creepage drives it (the loop's comparisons)
             out.append(f"        xk = x{k}\n        ek = e{k}\n        dk = D{k}\n")
@@ -181,9 +192,10 @@ def _body(
                 out.append(f"        if x{j} {better} xk:\n")
                 out.append(f"            xk = x{j}\n            ek = e{j}\n")
                 out.append(f"            dk = D{j}\n            kk = {float(j)!r}\n")
-            out.append(look.format(e="ek", rate="dk"))
+            out.append(look.format(e="ek", rate="dk", n=site))
             driver = "kk"
         out += [_TORQUE.format(i=i + 1, driver=driver) for i in group]
+        site += 1
     out.append("        return (T1, T2, T3, T4)\n")
     return "".join(out)
 
@@ -201,7 +213,11 @@ def sample_source(
             raise ValueError(f"controller groups: axles 0-3 in each group, got {groups}")
     state = ", ".join(_STATE)
     body = _body(groups, least_slip, shared_rail, scheduled, inline)
-    return _TEMPLATE.format(state=state, body=body)
+    names = [v.format(n=n) for n in range(len(groups) if inline else 0) for v in _SITE]
+    sites = "".join(", " + v for v in names)
+    # no cell yet: fa = inf fails every range test
+    sites_init = "".join(f"    {v} = inf\n" for v in names) or "    pass\n"
+    return _TEMPLATE.format(state=state, body=body, sites=sites, sites_init=sites_init)
 
 
 @lru_cache(maxsize=64)
@@ -257,5 +273,6 @@ def bind_sample(controller, schedule) -> tuple:
         b_max,
         schedule,
         interp_clamped,
-        float("nan"),
+        math.nan,
+        math.inf,
     )
