@@ -5,6 +5,7 @@ Reference: scikit-fuzzy 0.5.0's own evaluation of the same rule base (array and 
 
 from __future__ import annotations
 
+import math
 import warnings
 from pathlib import Path
 
@@ -149,3 +150,30 @@ def test_surface_is_monotone(surface):
     assert np.all(np.diff(v, axis=0) <= 0.02)  # more slip -> less torque rate
     assert np.all(np.diff(v, axis=1) <= 0.02)  # faster rise -> less torque rate
     assert v[0, 0] - v[-1, -1] > 1.7  # and it spans nearly the whole output universe
+
+
+def test_interpolator_is_the_surface_bit_for_bit():
+    # the closure form (grid numbers in closure variables, the last cell kept) against
+    # __call__: random points, walks that stay in a cell and leave it, the grid's nodes and
+    # edges, points outside, and an error whose grid coordinate rounds up to the last node
+    import random
+
+    surface = load_surface()
+    u = surface.interpolator()
+    rng = random.Random(3)
+    e_top = surface.error_grid[-1]
+    points = [(float(e), float(r)) for e in surface.error_grid for r in surface.rate_grid[::7]]
+    points += [(rng.uniform(-1.5, 1.5), rng.uniform(-1.5, 1.5)) for _ in range(3000)]
+    x, y = 0.01, -0.02
+    for _ in range(3000):
+        x += rng.gauss(0.0, 0.004)
+        y += rng.gauss(0.0, 0.004)
+        points.append((x, y))
+    points += [(math.nextafter(e_top, -math.inf), 0.0), (e_top, e_top), (-9.0, 9.0)]
+    points += [(math.inf, 0.0), (-math.inf, -math.inf), (0.0, -0.0)]
+    for e, r in points:
+        assert u(e, r) == surface(e, r), (e, r)
+    with pytest.raises(ValueError):
+        u(math.nan, 0.0)  # as __call__: int(nan)
+    with pytest.raises(ValueError):
+        surface(math.nan, 0.0)

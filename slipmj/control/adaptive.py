@@ -103,6 +103,7 @@ class FuzzyController(_SlipLoop):
         super().reset(info, torque)
         if self.surface is None:
             self.surface = load_surface()
+        self._bind_surface()
         ts = info.sample_period
         self._alpha = 1.0 if self.rate_filter_time <= 0 else ts / (self.rate_filter_time + ts)
         self._ln = [math.log(self.initial_slip_target)] * 4
@@ -120,6 +121,14 @@ class FuzzyController(_SlipLoop):
         self._ln_cut = math.log(self.cut_target_factor)
         self._inv_cut = 1.0 / self.cut_target_factor
         self._inv_rs = 1.0 / self.rate_scale
+
+    def _bind_surface(self) -> None:
+        # one look-up function per axle (a CompiledSurface's interpolator keeps its cell)
+        surface = self._look_surface = self.surface
+        if type(surface) is CompiledSurface:
+            self._look = [surface.interpolator() for _ in range(4)]
+        else:
+            self._look = [surface] * 4
 
     def update(self, m: Measurements) -> Sequence[float]:
         # Per-sample cost (issue 14): constants and lists in locals; two-argument max/min
@@ -206,11 +215,13 @@ class FuzzyController(_SlipLoop):
         self._primed = True
         cmd = list(self.torque)
         inv_rs = self._inv_rs
-        surface = self.surface
+        if self.surface is not self._look_surface:  # a surface set since the reset
+            self._bind_surface()
+        look = self._look
         own = self.group_torque  # each axle's own loop state [N m]
         for group in info.groups:
             for i in group:
-                u = surface(err[i], rate[i] * inv_rs)
+                u = look[i](err[i], rate[i] * inv_rs)
                 x = own[i] + ts * torque_gain[i] * u
                 own[i] = x if x > 0.0 else 0.0
             # the group's command follows its driving axle, chosen among the axles no cut is

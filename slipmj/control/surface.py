@@ -13,7 +13,9 @@ memory and warns; ``python -m slipmj.control.compile`` rewrites the file.
 
 from __future__ import annotations
 
+import math
 import warnings
+from collections.abc import Callable
 from functools import lru_cache
 from importlib import resources
 from pathlib import Path
@@ -110,6 +112,63 @@ class CompiledSurface:
         lo = z0 + d0 * ae
         hi = z1 + d1 * ae
         return lo + (hi - lo) * (fr - j)
+
+    def interpolator(self) -> Callable[[float, float], float]:
+        """A function equal to calling this surface, bit for bit, at about half the cost of
+        the call: the grid's numbers in closure variables instead of attributes, and the
+        cell it used last kept, so that int() and the table are read only when the point
+        moves to another cell (a controller's error and rate stay in one cell for most of a
+        run's samples). Make one per look-up site (axle): each keeps its own cell."""
+        e_lo, e_hi, e_scale, fe_max, a_max = (
+            self._e0,
+            self._e1,
+            self._ie,
+            self._ne - 1.0,
+            self._ne - 2,
+        )
+        r_lo, r_hi, r_scale, fr_max, b_max = (
+            self._r0,
+            self._r1,
+            self._ir,
+            self._nr - 1.0,
+            self._nr - 2,
+        )
+        cells = self.cell_table()
+        inf = math.inf
+        # the last cell: [fa, fa_end) x [fb, fb_end) in grid units, where int() and the edge
+        # clamp of __call__ give that cell (the last row and column reach to inf); none yet
+        fa = fa_end = fb = fb_end = inf
+        z0 = d0 = z1 = d1 = 0.0
+
+        def u(error: float, rate: float) -> float:
+            nonlocal fa, fa_end, fb, fb_end, z0, d0, z1, d1
+            if error <= e_lo:
+                fe = 0.0
+            elif error >= e_hi:
+                fe = fe_max
+            else:
+                fe = (error - e_lo) * e_scale
+            if rate <= r_lo:
+                fr = 0.0
+            elif rate >= r_hi:
+                fr = fr_max
+            else:
+                fr = (rate - r_lo) * r_scale
+            if not (fa <= fe < fa_end and fb <= fr < fb_end):
+                a = int(fe)
+                if a > a_max:
+                    a = a_max
+                b = int(fr)
+                if b > b_max:
+                    b = b_max
+                z0, d0, z1, d1 = cells[a][b]
+                fa, fa_end = float(a), (a + 1.0 if a < a_max else inf)
+                fb, fb_end = float(b), (b + 1.0 if b < b_max else inf)
+            ae = fe - fa
+            lo = z0 + d0 * ae
+            return lo + (z1 + d1 * ae - lo) * (fr - fb)
+
+        return u
 
     def evaluate(self, error, rate) -> np.ndarray:
         """Vectorised convenience (tests, plots): the same interpolation over arrays."""
