@@ -150,7 +150,7 @@ class Sampler:
             ),
         )
         out = self.controller.update(m)
-        cmd = [float(x) for x in out]
+        cmd = list(map(float, out))
         if len(cmd) != 4 or not (
             _finite(cmd[0]) and _finite(cmd[1]) and _finite(cmd[2]) and _finite(cmd[3])
         ):
