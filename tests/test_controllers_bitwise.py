@@ -294,6 +294,28 @@ def test_a_pickled_controller_goes_on_from_the_same_state():
         assert a.telemetry() == b.telemetry() == c.telemetry()
 
 
+def test_schedule_piece_is_interp_clamped_on_its_piece():
+    # the compiled sample's cached schedule piece gives interp_clamped's value, bit for bit,
+    # at every speed of its piece: nodes, both ends, between, and outside the table
+    import math
+    import random
+
+    from slipmj.control.controller_settings import interp_clamped
+    from slipmj.control.unrolled import schedule_piece
+
+    rng = random.Random(5)
+    speeds = (0.05, 0.07, 0.2, 0.9, 3.0, 11.0, 40.0, 200.0)
+    values = (1.2e-3, 1.0e-3, 1.1e-3, 1.6e-3, 2.2e-3, 2.9e-3, 3.3e-3, 3.4e-3)
+    probes = list(speeds) + [math.nextafter(x, d) for x in speeds for d in (0.0, 1e9)]
+    probes += [rng.uniform(0.0, 250.0) for _ in range(2000)] + [0.0, 1e6]
+    for v in probes:
+        sv, sv_end, s0, span, p0, dp = schedule_piece(v, speeds, values)
+        assert sv <= v < sv_end or v == speeds[0], v
+        for x in [v] + [rng.uniform(max(sv, 0.0), min(sv_end, 300.0)) for _ in range(5)]:
+            if sv <= x < sv_end:
+                assert p0 + (x - s0) / span * dp == interp_clamped(x, speeds, values), x
+
+
 def _expected() -> dict[str, dict[str, str]]:
     return json.loads(DATA.read_text())
 

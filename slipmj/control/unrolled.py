@@ -88,6 +88,18 @@ _LOOK = """\
         lo = z0_{n} + d0_{n} * ae
         u = lo + (z1_{n} + d1_{n} * ae - lo) * (fr - fb{n})
 """
+# interp_clamped on the piece of the table the last sample used, [sv, sv_end), where it is
+# p0 + (v - s0) / span * dp (the same operations); elsewhere interp_clamped itself
+_SCHEDULE = """\
+        v = abs(Q{i} * w5)
+        if sv{i} <= v < sv_end{i}:
+            X{i} = p0_{i} + (v - s0_{i}) / span{i} * dp{i}
+        else:
+            X{i} = interp(v, S{i}, P{i})
+            sv{i}, sv_end{i}, s0_{i}, span{i}, p0_{i}, dp{i} = segment(v, S{i}, P{i})
+"""
+_PIECE = ("sv{n}", "sv_end{n}", "s0_{n}", "span{n}", "p0_{n}", "dp{n}")
+
 # the cell a look-up site used last: [fa, fa_end) x [fb, fb_end) in grid units, where int()
 # and the edge clamp give that cell (the last row and column reach to inf), and its numbers
 _SITE = ("fa{n}", "fa_end{n}", "fb{n}", "fb_end{n}", "z0_{n}", "d0_{n}", "z1_{n}", "d1_{n}")
@@ -104,7 +116,7 @@ _TORQUE = """\
 _TEMPLATE = """\
 def bind(R1, R2, R3, R4, Q1, Q2, Q3, Q4, X1, X2, X3, X4, I1, I2, I3, I4, vmin, ts, alpha,
          irs, step, t_min, t_max, surface, cells, e_lo, e_hi, e_scale, fe_max, a_max, r_lo,
-         r_hi, r_scale, fr_max, b_max, schedule, interp, nan, inf):
+         r_hi, r_scale, fr_max, b_max, schedule, interp, segment, nan, inf):
 {sites_init}
     x1 = x2 = x3 = x4 = E1 = E2 = E3 = E4 = D1 = D2 = D3 = D4 = 0.0
     T1 = T2 = T3 = T4 = U1 = U2 = U3 = U4 = K1 = K2 = K3 = K4 = 0.0
@@ -164,7 +176,7 @@ def _body(
 ) -> str:
     out = []
     if scheduled:  # the targets follow the rail surface speed (a law whose peak moves)
-        out += [f"        X{i} = interp(abs(Q{i} * w5), S{i}, P{i})\n" for i in _AXLES]
+        out += [_SCHEDULE.format(i=i) for i in _AXLES]
         out += [f"        I{i} = 1.0 / X{i}\n" for i in _AXLES]
     if shared_rail:
         out.append(_MEASURE.format(i=1))
@@ -214,10 +226,37 @@ def sample_source(
     state = ", ".join(_STATE)
     body = _body(groups, least_slip, shared_rail, scheduled, inline)
     names = [v.format(n=n) for n in range(len(groups) if inline else 0) for v in _SITE]
+    names += [v.format(n=n) for n in (_AXLES if scheduled else ()) for v in _PIECE]
     sites = "".join(", " + v for v in names)
     # no cell yet: fa = inf fails every range test
     sites_init = "".join(f"    {v} = inf\n" for v in names) or "    pass\n"
     return _TEMPLATE.format(state=state, body=body, sites=sites, sites_init=sites_init)
+
+
+def schedule_piece(
+    v: float, speeds: tuple[float, ...], values: tuple[float, ...]
+) -> tuple[float, float, float, float, float, float]:
+    """The piece of a slip-target schedule around speed ``v``: (sv, sv_end, s0, span, p0,
+    dp) such that ``interp_clamped(x, speeds, values) == p0 + (x - s0) / span * dp`` for
+    every finite x in [sv, sv_end): between two speeds the bisection's segment (its
+    differences, as interp_clamped takes them), below the first or from the last speed on
+    the end value (dp = 0). A NaN speed gets an empty piece."""
+    inf = math.inf
+    if v <= speeds[0]:
+        return (-inf, speeds[0], 0.0, 1.0, values[0], 0.0)
+    if v >= speeds[-1]:
+        return (speeds[-1], inf, 0.0, 1.0, values[-1], 0.0)
+    if v != v:
+        return (inf, inf, 0.0, 1.0, 0.0, 0.0)
+    lo, hi = 0, len(speeds) - 1
+    while hi - lo > 1:  # interp_clamped's bisection
+        mid = (lo + hi) // 2
+        if speeds[mid] <= v:
+            lo = mid
+        else:
+            hi = mid
+    s0, p0 = speeds[lo], values[lo]
+    return (s0, speeds[hi], s0, speeds[hi] - s0, p0, values[hi] - p0)
 
 
 @lru_cache(maxsize=64)
@@ -273,6 +312,7 @@ def bind_sample(controller, schedule) -> tuple:
         b_max,
         schedule,
         interp_clamped,
+        schedule_piece,
         math.nan,
         math.inf,
     )
