@@ -12,6 +12,8 @@
 - :mod:`slipmj.control.surface`: the compiled grid, its cache file, the surface plot.
 - :mod:`slipmj.control.mechanisms`: the paper's controller (``paper-fuzzy``) and its per
   vehicle / bogie / axle mechanisms (:func:`make_controller`).
+- :mod:`slipmj.control.unrolled`: that controller's sample written out as straight-line code
+  per mechanism (the same operations; its per-sample cost, issue 14).
 
 Nothing here knows about MuJoCo or the reference model: speeds in, torque commands out.
 """

@@ -126,7 +126,9 @@ class SlipController:
     """Measures the four creepages and runs one fuzzy loop per axle group (see module doc).
 
     ``groups`` empty means no control: the initial torques are held, the slip still measured.
-    Build it with :func:`make_controller`.
+    Build it with :func:`make_controller`. Its sample runs as code compiled for its groups
+    (:mod:`slipmj.control.unrolled`): ``update`` and ``sample`` are per-instance closures,
+    the per-sample state lives in them (``creepage``, ``torque``, ... are read-only copies).
     """
 
     telemetry_names = TELEMETRY_NAMES

@@ -5,20 +5,25 @@ run (1 kHz for 200 s in the paper's cases). Written as loops over four axles wit
 one attribute per constant and one method call per surface look-up, a sample cost ~5 us of
 CPython (issue 14): as much as the creep law and MuJoCo's own step together. The same
 operations as straight-line code on closure variables, with the surface's bilinear
-interpolation written in, cost about a third. This module writes that code from templates,
-once per *shape* -- the groups, the selection rule, whether the rail radii are all equal,
-whether a slip-target schedule is on, whether the surface is a :class:`CompiledSurface` --
-compiles it (cached per shape) and binds it to one controller's constants.
+interpolation written in and the last surface cell and schedule piece kept per look-up, cost
+less than half (benchmarks/bench_controller.py). This module writes that code from
+templates, once per *shape* -- the groups, the selection rule, whether the rail radii are all
+equal, whether a slip-target schedule is on, whether the surface is a :class:`CompiledSurface`
+-- compiles it (cached per shape) and binds it to one controller's constants.
 
 Every float operation is the one the loop made, with the same operands in the same order, so
 the outputs are bit-identical (tests/test_controllers_bitwise.py, against main's loop):
 
 - creepage xi = (r w - V) / max(|V|, v_min) with V = R w5 (computed once when the four rail
-  radii are equal: the same product); e = (xi - xi*) / xi* as (xi - xi*) * (1 / xi*);
+  radii are equal: the same product); e = (xi - xi*) * (1 / xi*), as the loop had it;
   the rate filter d += a ((e - e_prev) / Ts - d);
 - the look-up is CompiledSurface.__call__'s: the cell's two differences z[k + nr] - z[k] and
   z[k + nr + 1] - z[k + 1] come from :meth:`CompiledSurface.cell_table` (the same doubles,
-  subtracted once instead of per call);
+  subtracted once instead of per call); each look-up site keeps the cell it used last and
+  its range in grid units, where int() and the edge clamp give that cell, so that int() runs
+  only when the point leaves it (as :meth:`CompiledSurface.interpolator`);
+- with a schedule, each axle keeps the piece of its table it used last
+  (:func:`schedule_piece`: interp_clamped's operations on that piece);
 - T <- T + Ts G u, clipped; a group's driver by the same comparisons in the same order (ties
   to the lower axle), groups in their order (an axle in two groups is updated twice, as in the
   loop).
