@@ -143,11 +143,11 @@ class AxleObserver:
         vmin, coast, a_cal, tau_f = self.vmin, self.coast_torque, self._a_cal, self._tau_f
         for i in range(4):
             r = radius[i]
-            big_r = rail_radius[i]
+            rolling_v = rail_radius[i] * om5  # R omega_5, once (the same product twice before)
             om = omega[i]
-            v = abs(big_r * om5)
+            v = abs(rolling_v)
             vf = v if v > vmin else vmin
-            w = r * om - big_r * om5
+            w = r * om - rolling_v
             tq = delivered[i]
             if not primed:
                 slip[i] = w
