@@ -1,7 +1,7 @@
 """CPU time per controller sample: the shipped samplers against the code before issue 14's
 controller work, interleaved in one process.
 
-    PYTHONPATH=. python benchmarks/bench_controller.py [--old 4e69fb5] [--rounds 7]
+    PYTHONPATH=. python benchmarks/bench_controller.py [--old 4e69fb5] [--rounds 7] [--runs 20]
 
 For each case a short closed-loop run (this tree's code) records every call the plant makes to
 its sampler, ``sampler(t, state)``. Both samplers -- this tree's and the old one, built from
@@ -12,7 +12,9 @@ ratio, and the load average. It also checks that both give the same commands and
 after every sample (``np.array_equal``) and stops if not.
 
 The replay measures the sampler alone (what a plant's step pays for its controller), not the
-plant: the per-step cost of a run at one sample per step.
+plant: the per-step cost of a run at one sample per step. ``--runs T`` adds whole
+``simulate()`` runs of T s (reference model and rig) with either controllers, interleaved,
+their series compared, as CPU us per physics step.
 """
 
 from __future__ import annotations
@@ -169,11 +171,41 @@ def outputs(sampler, calls) -> tuple[np.ndarray, np.ndarray]:
     return np.array(cmd, dtype=float), np.array(tele, dtype=float)
 
 
+RUNS = {
+    "paper-case1 reference (paper-fuzzy axle)": ("paper-case1", {"model": "reference"}),
+    "paper-case1 rig (paper-fuzzy axle)": ("paper-case1", {}),
+    "drop-axle2 rig (fuzzy axle)": ("drop-axle2", {}),
+}
+
+
+def whole_runs(old: dict, t_end: float, rounds: int) -> None:
+    """Whole ``simulate()`` runs with the old and the new controllers, interleaved: CPU
+    seconds per physics step (plant, controller, records) and their difference."""
+    print(f"\nwhole simulate() runs of {t_end:g} s, CPU us per step (best of {rounds})")
+    for name, (scenario, options) in RUNS.items():
+        config = configure(scenario, t_end=t_end, **options)
+        times: dict[str, list[float]] = {"old": [], "new": []}
+        series = {}
+        for _ in range(rounds):
+            for which in ("old", "new"):
+                with using(old) if which == "old" else contextlib.nullcontext():
+                    t0 = time.process_time()
+                    result = SIM.simulate(config, visual=False)
+                    times[which].append((time.process_time() - t0) / config.n_steps)
+                series[which] = result.series
+        same = all(np.array_equal(series["old"][k], series["new"][k]) for k in series["old"])
+        if not same:
+            sys.exit(f"{name}: the runs' series differ")
+        a, b = 1e6 * min(times["old"]), 1e6 * min(times["new"])
+        print(f"{name:45s} old {a:6.2f}  new {b:6.2f}  saved {a - b:5.2f} us/step")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--old", default="4e69fb5", help="git ref of the old controllers")
     ap.add_argument("--rounds", type=int, default=7)
     ap.add_argument("--only", default="", help="run the cases whose name contains this")
+    ap.add_argument("--runs", type=float, default=0.0, help="also whole runs of this many s")
     args = ap.parse_args()
     with tempfile.TemporaryDirectory() as folder:
         old = _old_package(args.old, Path(folder))
@@ -205,7 +237,10 @@ def main() -> None:
                 f"{best:8.2f}  (medians {1e6 * statistics.median(t_old):.2f} / "
                 f"{1e6 * statistics.median(t_new):.2f}: {med:.2f}x)"
             )
-        print(f"load average at end {os.getloadavg()[0]:.2f}; outputs identical in every case")
+        print(f"load average {os.getloadavg()[0]:.2f}; outputs identical in every case")
+        if args.runs > 0:
+            whole_runs(old, args.runs, max(1, args.rounds // 2))
+            print(f"load average at end {os.getloadavg()[0]:.2f}; series identical")
 
 
 if __name__ == "__main__":
