@@ -294,6 +294,20 @@ def test_a_pickled_controller_goes_on_from_the_same_state():
         assert a.telemetry() == b.telemetry() == c.telemetry()
 
 
+def test_settings_the_compiled_sample_holds_are_fixed():
+    # the loop read radii, targets, limits and the surface per sample; the compiled sample
+    # holds them, so changing one afterwards is refused instead of silently ignored
+    from slipmj.control import make_controller
+
+    c = make_controller(
+        "axle", wheel_radii=0.06, rail_radii=0.3, slip_target=1e-3, initial_torque=3.0
+    )
+    for name in ("wheel_radii", "slip_target", "torque_max", "surface", "groups"):
+        with pytest.raises(AttributeError, match="fixed once the controller is made"):
+            setattr(c, name, getattr(c, name))
+    c.note = "other attributes are free"
+
+
 def test_schedule_piece_is_interp_clamped_on_its_piece():
     # the compiled sample's cached schedule piece gives interp_clamped's value, bit for bit,
     # at every speed of its piece: nodes, both ends, between, and outside the table

@@ -197,6 +197,33 @@ class SlipController:
 
     _CLOSURES = ("update", "sample", "_reset", "_telemetry", "_inverse_targets", "_time")
     _CLOSURES += ("_save", "_restore")
+    #: settings the compiled sample holds: fixed once it is made (a new value would not act)
+    _FIXED = frozenset(
+        (
+            "groups",
+            "selection",
+            "sample_rate",
+            "sample_period",
+            "torque_gain",
+            "rate_scale",
+            "min_rail_speed",
+            "rate_filter_time",
+            "torque_min",
+            "torque_max",
+            "wheel_radii",
+            "rail_radii",
+            "slip_target",
+            "surface",
+        )
+    )
+
+    def __setattr__(self, name: str, value) -> None:
+        if name in self._FIXED and "_save" in vars(self):
+            raise AttributeError(
+                f"SlipController.{name} is fixed once the controller is made (its compiled "
+                "sample holds it): make a new controller with the new value"
+            )
+        object.__setattr__(self, name, value)
 
     def _bind(self) -> None:
         for name, fn in zip(self._CLOSURES, bind_sample(self, self._schedule), strict=True):
