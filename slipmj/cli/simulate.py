@@ -6,6 +6,7 @@ the command runs, not with the command line: ``slipmj --help`` stays quick (issu
 
 from __future__ import annotations
 
+import contextlib
 import shlex
 import sys
 from pathlib import Path
@@ -103,37 +104,57 @@ def cmd_simulate(args) -> int:
     url = _preflight(args, cfg, out)
 
     bar = ProgressBar(not args.quiet and sys.stderr.isatty())
-    live = _live_stream(args, cfg, url)
-    try:
-        result = simulate(cfg, progress=bar, live=live, visual=not args.no_rrd)
-        bar.note("writing the run folder ...")
-        extras, rrd, rrd_file = _recording_extras(args)
-        path = write_run_folder(
-            result,
-            out,
-            figures=args.figures,
-            csv=args.csv,
-            extras=extras,
-            unique=given is None,
-        )
-        if rrd_file is not None:
-            from slipmj.viz.recording import write_recording
+    with _recording_imports(args, url):
+        live = _live_stream(args, cfg, url)
+        try:
+            result = simulate(cfg, progress=bar, live=live, visual=not args.no_rrd)
+            bar.note("writing the run folder ...")
+            extras, rrd, rrd_file = _recording_extras(args)
+            path = write_run_folder(
+                result,
+                out,
+                figures=args.figures,
+                csv=args.csv,
+                extras=extras,
+                unique=given is None,
+            )
+            if rrd_file is not None:
+                from slipmj.viz.recording import write_recording
 
-            try:
-                write_recording(result, rrd_file)
-            except OSError as exc:
-                print(
-                    f"slipmj simulate: --rrd {rrd_file}: {exc.strerror or exc} "
-                    f"(the run folder {path} is complete)",
-                    file=sys.stderr,
-                )
-                return 1
-    except OSError as exc:
-        bar.close()
-        print(f"slipmj simulate: cannot write {out}: {exc.strerror or exc}", file=sys.stderr)
-        return 1
-    finally:
-        bar.close()
+                try:
+                    write_recording(result, rrd_file)
+                except OSError as exc:
+                    print(
+                        f"slipmj simulate: --rrd {rrd_file}: {exc.strerror or exc} "
+                        f"(the run folder {path} is complete)",
+                        file=sys.stderr,
+                    )
+                    return 1
+        except OSError as exc:
+            bar.close()
+            print(f"slipmj simulate: cannot write {out}: {exc.strerror or exc}", file=sys.stderr)
+            return 1
+        finally:
+            bar.close()
+        code = _report(result, path, rrd)
+        if live is not None:
+            code = max(code, _finish_live(live, result, url))
+    return code
+
+
+def _recording_imports(args, url: str | None):
+    """Where the command records (the .rrd, --serve, --connect), pyarrow is kept from
+    importing pandas, which this process never uses (slipmj.viz.rrutil.pandas_probe_skipped:
+    ~0.3 s of a short run)."""
+    if args.no_rrd and not (args.serve or url):
+        return contextlib.nullcontext()
+    from slipmj.viz.rrutil import pandas_probe_skipped
+
+    return pandas_probe_skipped()
+
+
+def _report(result, path: Path, rrd) -> int:
+    """Print the run's one-line summary (stdout) or its failure (stderr); the exit code."""
     rrd_path = (path / rrd) if isinstance(rrd, str) else rrd
     open_cmd = f"; open: rerun {shlex.quote(str(rrd_path))}" if rrd_path else ""
 
@@ -167,8 +188,6 @@ def cmd_simulate(args) -> int:
                 f"{max(b['longest_lockup']):.3f} s"
             )
         code = 0
-    if live is not None:
-        code = max(code, _finish_live(live, result, url))
     return code
 
 

@@ -6,8 +6,11 @@ recording is optional work at the end of a run).
 
 from __future__ import annotations
 
+import contextlib
 import math
 import re
+import sys
+from collections.abc import Iterator
 from typing import Any
 
 import numpy as np
@@ -15,6 +18,45 @@ import numpy as np
 APP_ID = "slipmj"
 TIMELINE = "sim_time"
 """The one timeline: simulated time [s] (stored by Rerun as integer nanoseconds)."""
+
+
+class _NoPandas:
+    """A ``sys.meta_path`` finder that refuses ``pandas`` (ModuleNotFoundError, as if it were
+    not installed). Not ``sys.modules["pandas"] = None``: Cython's import (pyarrow's) takes
+    that None for the module and fails later with an AttributeError that rerun swallows,
+    dropping the value being logged."""
+
+    def find_spec(self, name: str, path=None, target=None):
+        if name == "pandas" or name.startswith("pandas."):
+            raise ModuleNotFoundError(f"No module named {name!r} (not used here)", name=name)
+        return None
+
+
+@contextlib.contextmanager
+def pandas_probe_skipped() -> Iterator[None]:
+    """While writing a recording from a process that does not use pandas (the CLI), keep
+    pyarrow from importing it (~0.3-0.6 s of a short run's start-up, issue 14).
+
+    pyarrow probes for pandas on its first conversion of a numpy array (``pa.array``:
+    every component rerun logs; its Cython ``_PandasAPIShim``), and its C++ sequence
+    converter tries ``import pandas`` on each conversion until that succeeds. With pandas
+    refused (:class:`_NoPandas`) pyarrow takes its no-pandas path, which converts the numpy
+    and plain Python data rerun hands it the same way (the recording's content is the same:
+    tests/test_startup_recording.py). After the block pandas imports normally again, and
+    pyarrow's shim retries the import wherever it really needs pandas (``to_pandas``,
+    ``from_pandas``); it does not retry its ``is_series``-style checks, so a pandas object
+    given to ``pa.array`` later in the same process, before any of those, would be converted
+    as a plain sequence: hence only for a process that then ends (the CLI's ``simulate``).
+    A no-op where pandas is already imported (the probe costs nothing then)."""
+    if "pandas" in sys.modules:
+        yield
+        return
+    finder = _NoPandas()
+    sys.meta_path.insert(0, finder)
+    try:
+        yield
+    finally:
+        sys.meta_path.remove(finder)
 
 
 def time_column(t):
