@@ -11,13 +11,16 @@ trimesh = lazy_module("trimesh")  # loaded on first use: a cached model never ne
 
 
 def obj_text(mesh: trimesh.Trimesh) -> str:
-    """OBJ text of ``mesh``: ``v x y z`` lines with 6 decimals [m], then 1-based ``f a b c``."""
+    """OBJ text of ``mesh``: ``v x y z`` lines with 6 decimals [m], then 1-based ``f a b c``.
+
+    Built with one %-format per block (the same C formatter as ``f"{x:.6f}"``, so the same
+    text, ~5x faster than a format call per number: part of a cold start-up, issue 14)."""
     v = np.asarray(mesh.vertices, dtype=np.float64) + 0.0
-    fmt = f"{{:.{VERTEX_DECIMALS}f}}"
-    lines = ["# slipmj mesh; units: m"]
-    lines += ["v " + " ".join(fmt.format(x) for x in row) for row in v.tolist()]
-    lines += [f"f {a + 1} {b + 1} {c + 1}" for a, b, c in np.asarray(mesh.faces).tolist()]
-    return "\n".join(lines) + "\n"
+    f = np.asarray(mesh.faces, dtype=np.int64) + 1
+    x = f"%.{VERTEX_DECIMALS}f"
+    vertex_lines = (f"v {x} {x} {x}\n" * len(v)) % tuple(v.ravel().tolist())
+    face_lines = ("f %d %d %d\n" * len(f)) % tuple(f.ravel().tolist())
+    return "# slipmj mesh; units: m\n" + vertex_lines + face_lines
 
 
 def obj_bytes(mesh: trimesh.Trimesh) -> bytes:
