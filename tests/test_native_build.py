@@ -6,9 +6,13 @@ numbers, 2-3x slower) and every speed figure in docs/performance.md would be wro
 is what makes that visible. ``SLIPMJ_NATIVE=off`` skips it (the Python-loop runs).
 """
 
+from pathlib import Path
+
 import pytest
 
 from slipmj import native
+
+SOURCES = sorted(p.stem for p in (Path(native.__file__).parent / "csrc").glob("*.c"))
 
 
 @pytest.mark.skipif(not native.enabled(), reason="SLIPMJ_NATIVE=off: the Python loops")
@@ -16,6 +20,14 @@ def test_probe_kernel_is_built_and_loads():
     mod = native.kernel("probe")
     assert mod is not None, native.status()
     assert mod.abi() == 1
+
+
+@pytest.mark.skipif(not native.enabled(), reason="SLIPMJ_NATIVE=off: the Python loops")
+@pytest.mark.parametrize("name", SOURCES)
+def test_every_kernel_source_is_built_and_known(name):
+    # setup.py builds each slipmj/csrc/<name>.c; slipmj.native lists it for status()
+    assert name in native.KERNELS
+    assert native.kernel(name) is not None, native.status()
 
 
 def test_off_switch_disables_every_kernel(monkeypatch):
