@@ -16,7 +16,9 @@ from slipmj.viz.rrdread import read_component, read_scalars
 
 
 def test_run_streams_in_chunks_while_it_computes(tmp_path, monkeypatch):
-    monkeypatch.setattr(live, "CHUNK_INTERVAL_S", 0.02)  # [s] many chunks in a short run
+    # [s] a chunk at every record sample: the run (0.6 s, 60 samples) takes only ~0.1 s of
+    # wall time with the C kernels, too short for chunks a wall-time interval apart
+    monkeypatch.setattr(live, "CHUNK_INTERVAL_S", 0.0)
     cfg = resolve_run("paper-case1", model="rig", control="axle", t_end=0.6)
     sinks = []
 
