@@ -11,12 +11,13 @@ Run it on the reference model with
     from examples.user_controller import SlipVelocityLimiter
     result = slipmj.simulate("drop-axle2", model="reference", controller=SlipVelocityLimiter)
 
-The protocol (slipmj.control.traction.TractionController): ``telemetry_names``,
-``reset(info, torque)``, ``update(measurements) -> 4 torques``, ``telemetry()``. The
-controller sees only what the rig measures (slipmj.control.signals.Measurements: encoder
-speeds, rail speed, the torque commanded, delivered and available, the sample time) and the
-nominal rig data (RigInfo); never the friction or the creep law. Keyword arguments are its
-gains (``--gain slip_limit=0.2`` on the command line).
+The protocol (slipmj.control.traction.TractionController): ``telemetry_names`` (and,
+optionally, ``telemetry_units``), ``reset(info, torque)``, ``update(measurements) -> 4
+torques``, ``telemetry()``. The controller sees only what the rig measures
+(slipmj.control.signals.Measurements: encoder speeds, rail speed, the torque commanded,
+delivered and available, the sample time) and the nominal rig data (RigInfo); never the
+friction or the creep law. Keyword arguments are its gains (``--gain slip_limit=0.2`` on the
+command line).
 """
 
 from __future__ import annotations
@@ -32,6 +33,7 @@ class SlipVelocityLimiter:
     fraction) and hold it ``hold`` [s]. Knows nothing of the adhesion peak."""
 
     telemetry_names = ("slip_velocity_1", "slip_velocity_2", "slip_velocity_3", "slip_velocity_4")
+    telemetry_units = {"slip_velocity": "m/s"}  # optional: by name or by quantity (no _<axle>)
 
     def __init__(
         self, slip_limit: float = 0.25, ramp: float = 2.0, cut: float = 0.4, hold: float = 0.2

@@ -77,6 +77,14 @@ class FuzzyController(_SlipLoop):
     (:data:`~slipmj.control.traction.OBSERVER_GAINS`, ``PROTECTION_GAINS``)."""
 
     telemetry_names = tuple(f"{q}_{i}" for q in _TELE for i in range(1, 5))
+    telemetry_units = {
+        **_SlipLoop.telemetry_units,
+        "elasticity": "1",
+        "torque_gain": "N·m/s",
+        "cap": "N·m",  # -1: no cap
+        "cuts": "1",  # a count
+        "slip_acceleration": "m/s²",
+    }
 
     def __init__(self, surface: CompiledSurface | None = None, **gains) -> None:
         g = dict(gains)

@@ -41,7 +41,7 @@ import math
 from collections.abc import Sequence
 
 from slipmj.control.signals import Measurements, RigInfo
-from slipmj.control.traction import OpenLoop
+from slipmj.control.traction import OpenLoop, telemetry_units
 from slipmj.scenarios.events import DemandProfile
 
 _new_tuple = tuple.__new__  # a NamedTuple made without its Python-level __new__
@@ -107,6 +107,7 @@ class MirroredBrake:
         self.passthrough = isinstance(inner, OpenLoop)
         self.aware = bool(getattr(inner, "brakes", False))
         self.telemetry_names = (*tuple(getattr(inner, "telemetry_names", ())), "torque_demand")
+        self.telemetry_units = {**telemetry_units(inner), "torque_demand": "N·m"}
 
     def reset(self, info: RigInfo, torque: Sequence[float]) -> None:
         self.info = info

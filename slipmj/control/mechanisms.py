@@ -132,6 +132,14 @@ class SlipController:
     """
 
     telemetry_names = TELEMETRY_NAMES
+    telemetry_units = {
+        "creepage": "1",
+        "slip_error": "1",
+        "slip_rate": "1/s",
+        "torque": "N·m",
+        "torque_rate": "1",  # the fuzzy output u
+        "driver": "1",  # an axle number
+    }
 
     def __init__(
         self,

@@ -35,6 +35,7 @@ from slipmj.control.traction import (
     PiController,
     TractionController,
     gain,
+    telemetry_units,
 )
 from slipmj.errors import InputError
 from slipmj.motor import MotorEnvelope
@@ -117,6 +118,14 @@ class Sampler:
             *own,
         )
         self._n_own = len(own)
+        own_units = telemetry_units(controller)
+        self.telemetry_units = {
+            "measured_omega_wheel": "rad/s",
+            "measured_omega_rail": "rad/s",
+            "torque_command": "N·m",
+            "actuator_torque": "N·m",
+            **own_units,
+        }
 
     def reset(self, state: PlantState, torque: Sequence[float]) -> None:
         self.encoders.reset([*state.omega_wheel, state.omega_rail])
@@ -179,6 +188,7 @@ class OracleSampler:
     def __init__(self, controller: SlipController) -> None:
         self.controller = controller
         self.telemetry_names = tuple(controller.telemetry_names)
+        self.telemetry_units = telemetry_units(controller)
         # the controller's sample on the plant's state as it comes (its compiled closure)
         self._sample = controller.sample
 

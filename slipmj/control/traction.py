@@ -3,6 +3,9 @@
 A traction controller is a Python class with
 
 - ``telemetry_names``: a tuple of names (recorded as ``control_<name>`` series);
+- ``telemetry_units`` (optional): a mapping from a name, or from a quantity (a name less its
+  ``_<axle>`` suffix), to its unit as text (``"N·m"``, ``"1"``); the series' ``units`` show
+  it (:func:`telemetry_units`), a name it does not cover has no unit ("");
 - ``reset(info: RigInfo, torque: Sequence[float]) -> None``: start from these torques [N m];
 - ``update(m: Measurements) -> Sequence[float]``: one sample in, four torque commands [N m]
   out (held until the next sample; an actuator lag and the motor envelope come after);
@@ -21,7 +24,8 @@ PI loop) is in :mod:`slipmj.control.seeking`, the fuzzy controller in
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+import re
+from collections.abc import Mapping, Sequence
 from typing import Protocol, runtime_checkable
 
 from slipmj.control.observer import AxleObserver, Protection
@@ -103,6 +107,20 @@ def group_driver(creepage: Sequence[float], group: Sequence[int], selection: str
     return k
 
 
+def telemetry_units(controller: object) -> dict[str, str]:
+    """``{name: unit}`` for each of ``controller.telemetry_names``, from its
+    ``telemetry_units`` (by name, else by the name less its ``_<axle>`` suffix; "" where it
+    states none)."""
+    given: Mapping[str, str] = getattr(controller, "telemetry_units", None) or {}
+    out = {}
+    for name in getattr(controller, "telemetry_names", ()):
+        unit = given.get(name)
+        if unit is None:
+            unit = given.get(re.sub(r"_\d+$", "", name), "")
+        out[name] = str(unit)
+    return out
+
+
 class OpenLoop:
     """``none``: hold the start torques."""
 
@@ -128,6 +146,12 @@ class _SlipLoop:
     """Shared parts of the creepage-tracking baselines: observer, groups, protection."""
 
     telemetry_names = tuple(f"{q}_{i}" for q in _TELE for i in range(1, 5))
+    telemetry_units = {
+        "creepage": "1",  # the observer's estimate
+        "force_estimate": "N",
+        "slip_target": "1",  # creepage
+        "command": "N·m",
+    }
 
     def __init__(self, obs: dict, prot: dict) -> None:
         self._obs_kw, self._prot_kw = obs, prot

@@ -250,8 +250,10 @@ def simulate_reference_batch(configs: Sequence, *, telemetry: bool = True) -> li
     """Run each config as :func:`slipmj.run.simulate` would; one
     :class:`~slipmj.run.RunResult` per config, in order. ``telemetry``: record the
     controller's telemetry series (the summaries do not use them)."""
+    from slipmj.control.traction import telemetry_units
     from slipmj.run.checks import close_summary
     from slipmj.run.metrics import summarize
+    from slipmj.run.result import Series
     from slipmj.run.simulate import RunResult, _rows_to_series, make_plant, make_run_controller
 
     keys = {reference_batch_key(c) for c in configs}
@@ -275,9 +277,11 @@ def simulate_reference_batch(configs: Sequence, *, telemetry: bool = True) -> li
         nr = run.n_rows[b]
         series = _rows_to_series(run.rows[b, :nr])
         tele_names = names if b in col else ()
+        units = {}
         if run.tele is not None and b in col:
             for j, name in enumerate(names):
                 series[f"control_{name}"] = run.tele[b, :nr, j]
+            units = {f"control_{n}": u for n, u in telemetry_units(run.ctl).items()}
         energy = {
             "motor_work": float(run.energy[b, 0]),
             "creep_dissipation": float(run.energy[b, 1]),
@@ -300,7 +304,7 @@ def simulate_reference_batch(configs: Sequence, *, telemetry: bool = True) -> li
         out.append(
             RunResult(
                 config=c,
-                series=series,
+                series=Series(series, units=units),
                 summary=summary,
                 events=events,
                 status=status,

@@ -16,6 +16,7 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from slipmj.contact import slip_target_schedule, slip_targets
+from slipmj.control.traction import telemetry_units
 from slipmj.errors import SimulationDiverged
 from slipmj.motor import motor_envelope
 from slipmj.plant import SNAPSHOT_FIELDS, Plant, SampleState, VisualRecord
@@ -24,7 +25,7 @@ from slipmj.run.checks import close_summary
 from slipmj.run.conditions import plant_event_steps
 from slipmj.run.config import RunConfig
 from slipmj.run.metrics import friction_steps, summarize
-from slipmj.run.result import Failure, RunResult
+from slipmj.run.result import Failure, RunResult, Series
 
 ProgressFn = Callable[[float, float], None]
 LiveFn = Callable[..., None]
@@ -114,12 +115,14 @@ def simulate(
     want_visual, visual = visual, None
     if sc.method == "radau":  # [solver] method, explicit in the scenario
         series, energy, nfev, inertias = _solve_reference_open_loop(config)
+        units: dict[str, str] = {}
         telemetry_names, failure, modes = (), None, None
         effort = {"rhs_evaluations": nfev}  # variable step: no fixed steps to count
     else:
         loop = _step_loop(config, progress, live, want_visual)
         series, energy, failure, telemetry_names, steps, visual = loop[:6]
         inertias, modes = loop.inertias, loop.modes
+        units = loop.units
         effort = {"steps": steps}  # physics steps of dt taken
     wall = time.perf_counter() - wall0
     summary, events, derived = summarize(config, series, energy, telemetry_names, inertias=inertias)
@@ -130,7 +133,7 @@ def simulate(
     )
     return RunResult(
         config=config,
-        series=series,
+        series=Series(series, units=units),
         summary=summary,
         events=events,
         status=status,
@@ -302,7 +305,8 @@ def _step_loop(
             contact_tangent=np.stack([f[2] for f in vis_frames]),
             contact_normal=np.stack([f[3] for f in vis_frames]),
         )
-    return _LoopOutcome(series, energy, failure, telemetry_names, k, visual, inertias, modes)
+    units = {f"control_{n}": u for n, u in telemetry_units(sampler).items()} if sampler else {}
+    return _LoopOutcome(series, energy, failure, telemetry_names, k, visual, inertias, modes, units)
 
 
 class _LoopOutcome(NamedTuple):
@@ -317,6 +321,8 @@ class _LoopOutcome(NamedTuple):
     inertias: tuple[list[float], float] | None
     """(J_w per axle [kg m^2], J_eq [kg m^2]) the plant used, when it says."""
     modes: list[dict] | None
+    units: dict[str, str] = {}
+    """The telemetry series' units (``control_<name>``: the controller's own)."""
 
 
 def _named_state(snap: tuple[float, ...]) -> dict[str, Any]:
