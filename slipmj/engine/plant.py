@@ -40,10 +40,12 @@ import mujoco
 import numpy as np
 
 from slipmj.contact import SheLaw, contact_coefficients, creepage, resolve_creep_law
+from slipmj.engine.native_rig import rig_kernel
 from slipmj.engine.redo import backward_euler, diverged, law_state
 from slipmj.engine.structure import (
     contact_jacobian,
     quiet_mujoco_log,
+    raise_on_mujoco_warnings,
     spin_structure,
     step_constants,
 )
@@ -110,6 +112,7 @@ class RigPlant(VisualSide):
         self._ke = np.zeros(self.model.nv)
         # what advance() unpacks on every call, computed once (the same expressions)
         self._step_constants = step_constants(s, self.rig, self.dt)
+        self._native = rig_kernel(self)  # the C step loop, or None (slipmj.engine.native_rig)
         # MuJoCo's arrays as memoryviews (the same doubles, half the cost of numpy's scalar
         # indexing); MjData's buffers live as long as the data
         d = self.data
@@ -210,8 +213,13 @@ class RigPlant(VisualSide):
         The loop is written out for the four contacts in plain floats (no numpy per step):
         it is where the run's time goes. MuJoCo's arrays are read and written through
         memoryviews, the constants come from one tuple made once, and the previous step's
-        end-of-step law values stay in locals.
+        end-of-step law values stay in locals. The same loop in C (slipmj/csrc/rig.c, the same
+        doubles) runs instead where built; ``SLIPMJ_NATIVE=off`` keeps this one.
         """
+        if self._native is not None:
+            if self._native.advance(self, torque, n_steps, sampler, sample_every):
+                raise_on_mujoco_warnings(self, n_steps)
+            return
         m, d = self.model, self.data
         law, env = self.law, self.envelope
         step1, step2 = mujoco.mj_step1, mujoco.mj_step2
@@ -358,12 +366,7 @@ class RigPlant(VisualSide):
             self.torque = [t1, t2, t3, t4]
             self.creep_force = [G1, G2, G3, G4]
             self._law_state = ([E1, E2, E3, E4], [x1, x2, x3, x4], [P1, P2, P3, P4])
-            # Any MuJoCo warning (bad qpos/qvel/qacc resets the state, a full contact or
-            # constraint buffer drops forces): the run is no longer the rig's; counters are
-            # zeroed by reset().
-            for kind, stat in enumerate(d.warning):
-                if stat.number > 0:
-                    self._diverged(n_steps, mujoco.mjtWarning(kind).name)
+            raise_on_mujoco_warnings(self, n_steps)
 
     _backward_euler = backward_euler  # step 4's redo, the rare path (slipmj.engine.redo)
 

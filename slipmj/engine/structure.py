@@ -130,3 +130,12 @@ def quiet_mujoco_log() -> None:
     log = mujoco.MjLogConfig.get()
     log.logto_file, log.logto_console = False, False
     log.set()
+
+
+def raise_on_mujoco_warnings(plant, n_steps: int) -> None:
+    """Any MuJoCo warning in ``plant``'s (a RigPlant) data (bad qpos/qvel/qacc resets the
+    state, a full contact or constraint buffer drops forces): the run is no longer the rig's,
+    :class:`SimulationDiverged` names the warning. Counters are zeroed by reset()."""
+    for kind, stat in enumerate(plant.data.warning):
+        if stat.number > 0:
+            plant._diverged(n_steps, mujoco.mjtWarning(kind).name)

@@ -1,0 +1,69 @@
+"""The rigs' C step loops (slipmj/csrc/rig.c, ``_slipmj_rig``): what a kernel needs from MuJoCo.
+
+A kernel calls ``mj_step1`` / ``mj_step2`` through function pointers of the libmujoco that the
+mujoco package has loaded (no MuJoCo headers or linking at build time) and reads and writes
+the MjData arrays through their buffers' addresses, given once per plant. Anything missing
+(a kernel not built, ``SLIPMJ_NATIVE=off``, no library file found) gives None: the plant
+then runs its Python loop, the same numbers (tests/test_native_rig.py), slower.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import functools
+import glob
+import os
+
+import mujoco
+
+from slipmj import native
+from slipmj.plant import SampleState
+
+__all__ = ["mujoco_step_functions", "rig_kernel"]
+
+
+@functools.cache
+def mujoco_step_functions() -> tuple[int, int] | None:
+    """Addresses of ``mj_step1`` and ``mj_step2`` in the loaded libmujoco, or None."""
+    folder = os.path.dirname(mujoco.__file__)
+    names = ("libmujoco.so*", "libmujoco*.dylib", "mujoco*.dll")
+    found = sorted(p for pattern in names for p in glob.glob(os.path.join(folder, pattern)))
+    for path in found:
+        try:
+            lib = ctypes.CDLL(path)  # the file the package loaded: dlopen returns its handle
+            return tuple(
+                ctypes.cast(getattr(lib, f), ctypes.c_void_p).value
+                for f in ("mj_step1", "mj_step2")  # type: ignore[return-value]
+            )
+        except (OSError, AttributeError):
+            continue
+    return None
+
+
+def rig_kernel(plant):
+    """The C step loop for ``plant`` (a :class:`slipmj.engine.plant.RigPlant`), or None."""
+    mod = native.kernel("rig")
+    steps = mujoco_step_functions() if mod is not None else None
+    if steps is None:
+        return None
+    m, d = plant.model, plant.data
+    warn = d.warning.number  # a view of MjData's warning[i].number (int)
+    arrays = (d.qvel, d.qfrc_applied, d.ctrl, d.sensordata)
+    if (
+        any(a.dtype != "float64" or not a.flags.c_contiguous for a in arrays)
+        or warn.dtype != "int32"
+    ):
+        return None
+    return mod.Rig(
+        *steps,
+        m._address,
+        d._address,
+        *(a.ctypes.data for a in arrays),
+        warn.ctypes.data,
+        warn.strides[0],
+        warn.shape[0],
+        plant._step_constants,
+        (m.nv, m.nu, m.nsensordata),
+        SampleState,
+        (m, d, *arrays, warn),  # kept alive with the kernel
+    )
