@@ -326,6 +326,19 @@ static double as_double(PyObject *x, int *err)
     return v;
 }
 
+/* ctrl[a_i] = t_i in order, their doubles into td, as the Python loop's memoryview
+   assignment: a value that is not a number stops it there (the earlier ones written). */
+static int write_ctrl(double *ctrl, const Py_ssize_t *a, PyObject **t, double *td)
+{
+    for (int i = 0; i < 4; i++) {
+        td[i] = PyFloat_AsDouble(t[i]);
+        if (td[i] == -1.0 && PyErr_Occurred())
+            return -1;
+        ctrl[a[i]] = td[i];
+    }
+    return 0;
+}
+
 /* Replace *slot by value (a new reference). */
 static void replace(PyObject **slot, PyObject *value)
 {
@@ -539,12 +552,9 @@ static PyObject *Rig_advance(Rig *self, PyObject *const *args, Py_ssize_t nargs)
                 for (int i = 0; i < 4; i++) {
                     Py_INCREF(u[i]);
                     replace(&t[i], u[i]);
-                    td[i] = as_double(t[i], &err);
                 }
-                if (err)
+                if (write_ctrl(ctrl, a, t, td) < 0)
                     goto fail;
-                for (int i = 0; i < 4; i++)
-                    ctrl[a[i]] = td[i];
             }
         }
         for (int i = 0; i < 4; i++) {
@@ -585,12 +595,9 @@ static PyObject *Rig_advance(Rig *self, PyObject *const *args, Py_ssize_t nargs)
                 if (ti == NULL)
                     goto fail;
                 replace(&t[i], ti);
-                td[i] = as_double(ti, &err);
-                if (err)
-                    goto fail;
             }
-            for (int i = 0; i < 4; i++)
-                ctrl[a[i]] = td[i];
+            if (write_ctrl(ctrl, a, t, td) < 0)
+                goto fail;
         }
         /* accelerations without creep (motor, damping), and the free slip accelerations */
         double g[4], g5, d[4], l[4], y[4], z[4];
