@@ -37,6 +37,7 @@ from slipmj.drivetrain.shaft import shaft_settings, shaft_torsion
 from slipmj.engine.compliant_loop import run_steps
 from slipmj.engine.compliant_shaft import run_steps_elastic
 from slipmj.engine.compliant_state import CompliantState
+from slipmj.engine.native_rig import compliant_kernel
 from slipmj.engine.plant import CREEP_TOLERANCE
 from slipmj.engine.redo import solve_contact
 from slipmj.engine.structure import contact_jacobian, quiet_mujoco_log
@@ -136,6 +137,7 @@ class CompliantRigPlant(CompliantState, VisualSide):
         self._ke = np.zeros(self.model.nv)
         self._cmd = [0.0] * N_AXLES
         self.command = (0.0,) * N_AXLES
+        self._native = compliant_kernel(self)  # run_steps in C, or None (engine/native_rig.py)
         self.reset([0.0] * N_AXLES, 0.0)
 
     def _set_step(self, h: float) -> None:
@@ -279,9 +281,12 @@ class CompliantRigPlant(CompliantState, VisualSide):
     ) -> None:
         """``n_steps`` steps of ``dt`` from the commands [N m] (unused by 'induction'), with
         the controller ``sampler`` called in the loop as RigPlant.advance does; the loop itself
-        is slipmj.engine.compliant_loop.run_steps."""
+        is slipmj.engine.compliant_loop.run_steps (the same in C, slipmj/csrc/compliant.c, the
+        same doubles, where built; ``SLIPMJ_NATIVE=off`` keeps the Python one)."""
         self._cmd = [float(x) for x in torque]
         loop = run_steps_elastic if self.elastic else run_steps
+        if self._native is not None:
+            loop = self._native.run_steps
         loop(self, self._cmd, n_steps, sampler, sample_every)
         self._cmd = list(self.command)
         self.steps += n_steps

@@ -15,11 +15,12 @@ import glob
 import os
 
 import mujoco
+import numpy as np
 
 from slipmj import native
 from slipmj.plant import SampleState
 
-__all__ = ["mujoco_step_functions", "rig_kernel"]
+__all__ = ["compliant_kernel", "mujoco_step_functions", "rig_kernel"]
 
 
 @functools.cache
@@ -67,3 +68,39 @@ def rig_kernel(plant):
         SampleState,
         (m, d, *arrays, warn),  # kept alive with the kernel
     )
+
+
+def compliant_kernel(plant):
+    """The C step loop (run_steps) for ``plant`` (a CompliantRigPlant with the rigid large
+    shaft; the elastic shaft's loop has none), or None."""
+    mod = native.kernel("compliant")
+    steps = mujoco_step_functions() if mod is not None else None
+    d = plant.data
+    arrays = (d.qpos, d.qvel, d.qfrc_applied, d.ctrl, d.sensordata)
+    if steps is None or plant.elastic or not _plain(arrays):
+        return None
+    m, rig, crig = plant.model, plant.rig, plant.crig
+    layout = (
+        rig.wheel_dofs,
+        crig.rotor_dofs,
+        rig.wheel_qpos,
+        crig.rotor_qpos,
+        rig.motor_ids,
+        rig.normal_force_adr,
+        rig.rail_dof,
+    )
+    return mod.Compliant(
+        *steps,
+        m._address,
+        d._address,
+        *(a.ctypes.data for a in arrays),
+        layout,
+        (m.nq, m.nv, m.nu, m.nsensordata),
+        SampleState,
+        (m, d, *arrays),  # kept alive with the kernel
+    )
+
+
+def _plain(arrays) -> bool:
+    """MjData arrays as the kernels index them: contiguous float64."""
+    return all(a.dtype == np.float64 and a.flags.c_contiguous for a in arrays)
