@@ -187,6 +187,16 @@ ATTRS = ("steps", "time", "motor_work", "creep_dissipation", "bearing_dissipatio
 ATTRS += ("torque", "creep_force", "_cache", "_law_state", "iterations")
 
 
+def same(a, b) -> bool:
+    """a == b, nested tuples and lists element by element, NaN equal to NaN (a diverging
+    run's law values)."""
+    if isinstance(a, (tuple, list)) and isinstance(b, (tuple, list)):
+        return len(a) == len(b) and all(same(x, y) for x, y in zip(a, b, strict=True))
+    if isinstance(a, float) and isinstance(b, float) and math.isnan(a) and math.isnan(b):
+        return True
+    return a == b
+
+
 def _twins(params, **kwargs):
     fast = make_rig_plant(params, **kwargs)
     slow = make_rig_plant(params, **kwargs)
@@ -196,8 +206,8 @@ def _twins(params, **kwargs):
 
 def _assert_twins_equal(fast, slow):
     for attr in ATTRS:
-        assert getattr(fast, attr) == getattr(slow, attr), attr
-    assert fast.snapshot() == slow.snapshot()
+        assert same(getattr(fast, attr), getattr(slow, attr)), attr
+    assert same(fast.snapshot(), slow.snapshot())
     for field in ("qpos", "qvel", "qacc", "qfrc_applied", "ctrl", "sensordata", "time"):
         assert np.array_equal(getattr(fast.data, field), getattr(slow.data, field)), field
 
