@@ -40,7 +40,7 @@ from slipmj.engine.compliant_state import CompliantState
 from slipmj.engine.native_rig import compliant_kernel
 from slipmj.engine.plant import CREEP_TOLERANCE
 from slipmj.engine.redo import solve_contact
-from slipmj.engine.structure import contact_jacobian, quiet_mujoco_log
+from slipmj.engine.structure import contact_jacobian, first_mujoco_warning, quiet_mujoco_log
 from slipmj.engine.visual_side import VisualSide
 from slipmj.errors import InputError, SimulationDiverged
 from slipmj.mjcf.cache import cached_compliant_rig
@@ -292,9 +292,8 @@ class CompliantRigPlant(CompliantState, VisualSide):
         self.steps += n_steps
         self.time = self.steps * self.dt
         if n_steps > 0:  # any MuJoCo warning diverges the run, as in RigPlant (issue 9 item 2)
-            for kind, stat in enumerate(self.data.warning):
-                if stat.number > 0:
-                    self._diverged(mujoco.mjtWarning(kind).name)
+            if (warning := first_mujoco_warning(self.data)) is not None:
+                self._diverged(warning)
 
     def _backward_euler(self, om, o5, ge, ae, g5, guess, loads):
         """The rigid rig's step-4 redo with the couplings eliminated (see RigPlant)."""

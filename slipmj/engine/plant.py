@@ -44,8 +44,8 @@ from slipmj.engine.native_rig import rig_kernel
 from slipmj.engine.redo import backward_euler, diverged, law_state
 from slipmj.engine.structure import (
     contact_jacobian,
+    first_mujoco_warning,
     quiet_mujoco_log,
-    raise_on_mujoco_warnings,
     spin_structure,
     step_constants,
 )
@@ -218,7 +218,7 @@ class RigPlant(VisualSide):
         """
         if self._native is not None:
             if self._native.advance(self, torque, n_steps, sampler, sample_every):
-                raise_on_mujoco_warnings(self, n_steps)
+                self._diverged(n_steps, first_mujoco_warning(self.data))  # as below
             return
         m, d = self.model, self.data
         law, env = self.law, self.envelope
@@ -366,10 +366,10 @@ class RigPlant(VisualSide):
             self.torque = [t1, t2, t3, t4]
             self.creep_force = [G1, G2, G3, G4]
             self._law_state = ([E1, E2, E3, E4], [x1, x2, x3, x4], [P1, P2, P3, P4])
-            raise_on_mujoco_warnings(self, n_steps)
+            if (warning := first_mujoco_warning(d)) is not None:  # not the rig's run now
+                self._diverged(n_steps, warning)
 
     _backward_euler = backward_euler  # step 4's redo, the rare path (slipmj.engine.redo)
-
     _diverged = diverged  # raises SimulationDiverged (slipmj.engine.redo)
 
 

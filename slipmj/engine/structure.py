@@ -132,10 +132,13 @@ def quiet_mujoco_log() -> None:
     log.set()
 
 
-def raise_on_mujoco_warnings(plant, n_steps: int) -> None:
-    """Any MuJoCo warning in ``plant``'s (a RigPlant) data (bad qpos/qvel/qacc resets the
-    state, a full contact or constraint buffer drops forces): the run is no longer the rig's,
-    :class:`SimulationDiverged` names the warning. Counters are zeroed by reset()."""
-    for kind, stat in enumerate(plant.data.warning):
-        if stat.number > 0:
-            plant._diverged(n_steps, mujoco.mjtWarning(kind).name)
+def first_mujoco_warning(data: mujoco.MjData) -> str | None:
+    """The name of the first MuJoCo warning raised in ``data`` since its reset (bad
+    qpos/qvel/qacc resets the state, a full contact or constraint buffer drops forces: the run
+    is no longer the rig's), or None. Reads the counters as one array (``d.warning.number``,
+    ~1 us; iterating ``d.warning``'s structs costs ~80 us)."""
+    numbers = data.warning.number
+    if not numbers.any():
+        return None
+    kind = next(k for k, count in enumerate(numbers.tolist()) if count > 0)
+    return mujoco.mjtWarning(kind).name
