@@ -6,18 +6,25 @@ the CompliantRigPlant with the default catalogue coupling (slipmj.drivetrain.
 catalogue_overrides: KTR ROTEX 19), timed alternately (interleaved, so a shared machine's load
 hits both alike). ``--open-loop``: the plants alone, the paper's no-control run (1 N*m on disc
 1 from rest), in chunks of ``--chunk`` steps. The ratio of each pair is printed with their
-median. Exits 1 if the median is above --limit.
+median. Exits 1 if the median is above --limit. Both plants run their C kernels where built
+(slipmj/csrc/rig.c, compliant.c); ``--python-loops`` also times each pair on the Python loops
+(``SLIPMJ_NATIVE=off``), interleaved, and prints the kernels' speed-up.
 
     python benchmarks/bench_compliant.py [--pairs 10 --t-end 20 --limit 1.3] [--open-loop]
+        [--python-loops]
 """
 
 from __future__ import annotations
 
 import argparse
+import os
 import statistics
 import sys
 import time
 
+from bench_main import python_loops  # a sibling script (benchmarks/ is on sys.path)
+
+from slipmj import native
 from slipmj.drivetrain import catalogue_overrides
 from slipmj.engine import make_rig_plant
 from slipmj.engine.compliant import make_compliant_plant
@@ -35,7 +42,9 @@ def main() -> int:
     ap.add_argument("--limit", type=float, default=1.3, help="allowed median ratio")
     ap.add_argument("--t-end", type=float, default=20.0, help="main job's simulated time [s]")
     ap.add_argument("--open-loop", action="store_true", help="the plants alone, no controller")
+    ap.add_argument("--python-loops", action="store_true", help="A/B against SLIPMJ_NATIVE=off")
     args = ap.parse_args()
+    print(f"kernels: {native.status()}; load average {os.getloadavg()}")
     if not args.open_loop:
         return main_job(args)
     path = parameter_set_path("molatefi2020")
@@ -43,22 +52,38 @@ def main() -> int:
     comp_p = parse_parameter_set(
         read_toml(path), where=str(path), overrides=catalogue_overrides(rigid_p), path=path
     )
-    rigid, comp = make_rig_plant(rigid_p), make_compliant_plant(comp_p)
-    for plant in (rigid, comp):
-        plant.reset(*START)
-        plant.advance(TORQUE, 200)  # warm-up
-    ratios = []
+    legs = [False, True] if args.python_loops else [False]
+    plants = {}
+    for off in legs:
+        with python_loops(off):
+            plants[off] = (make_rig_plant(rigid_p), make_compliant_plant(comp_p))
+        for plant in plants[off]:
+            plant.reset(*START)
+            plant.advance(TORQUE, 200)  # warm-up
+    ratios, speedups = [], []
     for _ in range(args.pairs):
-        t0 = time.perf_counter()
-        rigid.advance(TORQUE, args.chunk)
-        t1 = time.perf_counter()
-        comp.advance(TORQUE, args.chunk)
-        t2 = time.perf_counter()
-        ratios.append((t2 - t1) / (t1 - t0))
-        us = 1e6 / args.chunk
+        took = {}
+        for off in legs:
+            rigid, comp = plants[off]
+            t0 = time.perf_counter()
+            rigid.advance(TORQUE, args.chunk)
+            t1 = time.perf_counter()
+            comp.advance(TORQUE, args.chunk)
+            t2 = time.perf_counter()
+            took[off] = (t1 - t0, t2 - t1)
+        (tr, tc), us = took[False], 1e6 / args.chunk
+        ratios.append(tc / tr)
+        line = f"rigid {us * tr:7.1f} us/step  compliant {us * tc:7.1f} us/step  "
+        line += f"ratio {ratios[-1]:.3f}"
+        if args.python_loops:
+            pr, pc = took[True]
+            speedups.append(pc / tc)
+            line += f"; Python loops: rigid {us * pr:7.1f}, compliant {us * pc:7.1f} us/step"
+        print(line)
+    if speedups:
         print(
-            f"rigid {us * (t1 - t0):7.1f} us/step  compliant {us * (t2 - t1):7.1f} us/step  "
-            f"ratio {ratios[-1]:.3f}"
+            "median compliant speed-up, kernel over Python loop: "
+            f"{statistics.median(speedups):.2f}x"
         )
     med = statistics.median(ratios)
     print(f"median ratio compliant / rigid: {med:.3f} (limit {args.limit})")
@@ -75,19 +100,32 @@ def main_job(args) -> int:
         set_overrides=catalogue_overrides(rigid.params),
     )
     simulate(rigid, visual=False), simulate(compliant, visual=False)  # warm-up, caches
-    ratios = []
+    legs = [False, True] if args.python_loops else [False]
+    ratios, speedups = [], []
     steps = rigid.n_steps
     for _ in range(args.pairs):
-        t0 = time.perf_counter()
-        simulate(rigid, visual=False)
-        t1 = time.perf_counter()
-        simulate(compliant, visual=False)
-        t2 = time.perf_counter()
-        ratios.append((t2 - t1) / (t1 - t0))
-        us = 1e6 / steps
+        took = {}
+        for off in legs:
+            with python_loops(off):
+                t0 = time.perf_counter()
+                simulate(rigid, visual=False)
+                t1 = time.perf_counter()
+                simulate(compliant, visual=False)
+                t2 = time.perf_counter()
+            took[off] = (t1 - t0, t2 - t1)
+        (tr, tc), us = took[False], 1e6 / steps
+        ratios.append(tc / tr)
+        line = f"main job: rigid {us * tr:6.1f} us/step  compliant {us * tc:6.1f} us/step  "
+        line += f"ratio {ratios[-1]:.3f}"
+        if args.python_loops:
+            pr, pc = took[True]
+            speedups.append(pc / tc)
+            line += f"; Python loops: rigid {us * pr:6.1f}, compliant {us * pc:6.1f} us/step"
+        print(line)
+    if speedups:
         print(
-            f"main job: rigid {us * (t1 - t0):6.1f} us/step  compliant {us * (t2 - t1):6.1f} "
-            f"us/step  ratio {ratios[-1]:.3f}"
+            "median compliant speed-up, kernel over Python loop: "
+            f"{statistics.median(speedups):.2f}x"
         )
     med = statistics.median(ratios)
     print(f"median ratio compliant / rigid (main job): {med:.3f} (limit {args.limit})")
