@@ -32,28 +32,25 @@ def mujoco_step_functions() -> tuple[int, int] | None:
     for path in found:
         try:
             lib = ctypes.CDLL(path)  # the file the package loaded: dlopen returns its handle
-            return tuple(
-                ctypes.cast(getattr(lib, f), ctypes.c_void_p).value
-                for f in ("mj_step1", "mj_step2")  # type: ignore[return-value]
-            )
+            step1, step2 = (ctypes.cast(lib[f], ctypes.c_void_p).value for f in STEP_FUNCTIONS)
         except (OSError, AttributeError):
             continue
+        if step1 and step2:
+            return step1, step2
     return None
+
+
+STEP_FUNCTIONS = ("mj_step1", "mj_step2")
 
 
 def rig_kernel(plant):
     """The C step loop for ``plant`` (a :class:`slipmj.engine.plant.RigPlant`), or None."""
     mod = native.kernel("rig")
     steps = mujoco_step_functions() if mod is not None else None
-    if steps is None:
-        return None
     m, d = plant.model, plant.data
     warn = d.warning.number  # a view of MjData's warning[i].number (int)
     arrays = (d.qvel, d.qfrc_applied, d.ctrl, d.sensordata)
-    if (
-        any(a.dtype != "float64" or not a.flags.c_contiguous for a in arrays)
-        or warn.dtype != "int32"
-    ):
+    if steps is None or not _plain(arrays) or warn.dtype != np.int32 or not _addressed(m, d):
         return None
     return mod.Rig(
         *steps,
@@ -77,9 +74,9 @@ def compliant_kernel(plant):
     steps = mujoco_step_functions() if mod is not None else None
     d = plant.data
     arrays = (d.qpos, d.qvel, d.qfrc_applied, d.ctrl, d.sensordata)
-    if steps is None or plant.elastic or not _plain(arrays):
-        return None
     m, rig, crig = plant.model, plant.rig, plant.crig
+    if steps is None or plant.elastic or not _plain(arrays) or not _addressed(m, d):
+        return None
     layout = (
         rig.wheel_dofs,
         crig.rotor_dofs,
@@ -104,3 +101,8 @@ def compliant_kernel(plant):
 def _plain(arrays) -> bool:
     """MjData arrays as the kernels index them: contiguous float64."""
     return all(a.dtype == np.float64 and a.flags.c_contiguous for a in arrays)
+
+
+def _addressed(*objs) -> bool:
+    """The mujoco bindings give the raw mjModel / mjData addresses (``_address``)."""
+    return all(isinstance(getattr(o, "_address", None), int) for o in objs)
