@@ -114,13 +114,16 @@ class AxleObserver:
 
     def update(self, m: Measurements) -> None:
         """Take one sample; ``phase`` is then that of the torque perturbation [rad]."""
+        # Per-sample cost (issue 14): the lists and constants in locals, each filter written
+        # as the ``y += a (x - y)`` it was, one read and one write of each list item.
         info = self.info
         ts = self.ts
         a_s, a_f, a_acc = self._a_slip, self._a_f, self._a_acc
         a_l, a_hp = self._a_lock, self._a_hp
         sn, cs = math.sin(self.phase), math.cos(self.phase)
         rail = self._rail
-        if not self.primed:
+        primed = self.primed
+        if not primed:
             rail[0], rail[1] = m.omega_rail, 0.0
         else:
             al, be = self._rail_ab
@@ -130,50 +133,61 @@ class AxleObserver:
             rail[1] += be * res / ts
         om5 = rail[0]
         a_fast = self._a_fast
+        radius, rail_radius, inertia = info.wheel_radius, info.rail_radius, info.wheel_inertia
+        omega, delivered = m.omega_wheel, m.torque_delivered
+        slip, fast, accel, accel_fast = self.slip, self._fast, self.accel, self.accel_fast
+        creep, force, bias = self.creepage, self.force, self.bias
+        t_lp, w_lp, f_raw = self._t_lp, self._w_lp, self._f_raw
+        hp_f, hp_x, prev_xi, prev_f = self._hp_f, self._hp_x, self._prev_xi, self._prev_f
+        rolling, fresh, lock = self.rolling_speed, self._fresh, self._lock
+        vmin, coast, a_cal, tau_f = self.vmin, self.coast_torque, self._a_cal, self._tau_f
         for i in range(4):
-            r = info.wheel_radius[i]
-            big_r = info.rail_radius[i]
-            om = m.omega_wheel[i]
-            v = abs(big_r * om5)
-            vf = v if v > self.vmin else self.vmin
-            w = r * om - big_r * om5
-            tq = m.torque_delivered[i]
-            if not self.primed:
-                self.slip[i] = w
-                self._fast[i] = w
-                self.accel[i] = 0.0
-                self.accel_fast[i] = 0.0
-                self._t_lp[i] = tq
-                self._w_lp[i] = om
-                self._f_raw[i] = tq / r
-                self.force[i] = tq / r
-                self.creepage[i] = w / vf
-                self._prev_xi[i] = w / vf
-                self._prev_f[i] = tq / r
-            prev_slip = self.slip[i]
-            self.slip[i] += a_s * (w - prev_slip)
-            self.accel[i] += a_acc * ((self.slip[i] - prev_slip) / ts - self.accel[i])
-            prev_fast = self._fast[i]
-            self._fast[i] += a_fast * (w - prev_fast)
-            self.accel_fast[i] += a_fast * ((self._fast[i] - prev_fast) / ts - self.accel_fast[i])
-            self.rolling_speed[i] = vf
-            raw_xi = self.slip[i] / vf
-            if abs(tq) < self.coast_torque and abs(self.accel[i]) < 1.0 and v > 1.0:
-                self.bias[i] += self._a_cal * (raw_xi - self.bias[i])
-            self.creepage[i] = raw_xi - self.bias[i]
-            self._t_lp[i] += a_f * (tq - self._t_lp[i])
-            self._w_lp[i] += a_f * (om - self._w_lp[i])
-            j = info.wheel_inertia[i]
-            raw = (self._t_lp[i] - j * (om - self._w_lp[i]) / self._tau_f) / r
-            self._f_raw[i] += a_f * (raw - self._f_raw[i])
-            self.force[i] = self._f_raw[i]
-            hf = self._hp_f[i] = a_hp * (self._hp_f[i] + self.force[i] - self._prev_f[i])
-            hx = self._hp_x[i] = a_hp * (self._hp_x[i] + self.creepage[i] - self._prev_xi[i])
-            self._prev_xi[i] = self.creepage[i]
-            self._prev_f[i] = self.force[i]
-            if self._fresh[i]:
-                self._fresh[i] -= 1
-            lk = self._lock[i]
+            r = radius[i]
+            rolling_v = rail_radius[i] * om5  # R omega_5, once (the same product twice before)
+            om = omega[i]
+            v = abs(rolling_v)
+            vf = v if v > vmin else vmin
+            w = r * om - rolling_v
+            tq = delivered[i]
+            if not primed:
+                slip[i] = w
+                fast[i] = w
+                accel[i] = 0.0
+                accel_fast[i] = 0.0
+                t_lp[i] = tq
+                w_lp[i] = om
+                f_raw[i] = tq / r
+                force[i] = tq / r
+                creep[i] = w / vf
+                prev_xi[i] = w / vf
+                prev_f[i] = tq / r
+            prev_slip = slip[i]
+            s = prev_slip + a_s * (w - prev_slip)
+            slip[i] = s
+            acc = accel[i] + a_acc * ((s - prev_slip) / ts - accel[i])
+            accel[i] = acc
+            prev_fast = fast[i]
+            x = prev_fast + a_fast * (w - prev_fast)
+            fast[i] = x
+            accel_fast[i] += a_fast * ((x - prev_fast) / ts - accel_fast[i])
+            rolling[i] = vf
+            raw_xi = s / vf
+            b = bias[i]
+            if abs(tq) < coast and abs(acc) < 1.0 and v > 1.0:
+                b = bias[i] = b + a_cal * (raw_xi - b)
+            xi = creep[i] = raw_xi - b
+            tl = t_lp[i] = t_lp[i] + a_f * (tq - t_lp[i])
+            wl = w_lp[i] = w_lp[i] + a_f * (om - w_lp[i])
+            raw = (tl - inertia[i] * (om - wl) / tau_f) / r
+            f = f_raw[i] = f_raw[i] + a_f * (raw - f_raw[i])
+            force[i] = f
+            hf = hp_f[i] = a_hp * (hp_f[i] + f - prev_f[i])
+            hx = hp_x[i] = a_hp * (hp_x[i] + xi - prev_xi[i])
+            prev_xi[i] = xi
+            prev_f[i] = f
+            if fresh[i]:
+                fresh[i] -= 1
+            lk = lock[i]
             lk[0] += a_l * (hf * sn - lk[0])
             lk[1] += a_l * (hf * cs - lk[1])
             lk[2] += a_l * (hx * sn - lk[2])
@@ -196,8 +210,10 @@ class AxleObserver:
         if mag2 <= (min_excitation * xi_ref) ** 2:
             return None
         # F_hat floored at 2 N: at zero torque the ratio is meaningless, the slope is not
-        eta = (fs * xs + fc * xc) / mag2 * xi_ref / max(self.force[i], 2.0)
-        eta = max(-2.0, min(2.0, eta))
+        f = self.force[i]
+        eta = (fs * xs + fc * xc) / mag2 * xi_ref / (2.0 if 2.0 > f else f)  # max(f, 2.0)
+        eta = eta if eta < 2.0 else 2.0  # max(-2.0, min(2.0, eta)), as the builtins compare
+        eta = eta if eta > -2.0 else -2.0
         self.elasticity[i] = eta
         return eta
 
@@ -270,44 +286,77 @@ class Protection:
         xi_target: list[float],
     ) -> list[float]:
         """The four commands after cuts, overspeed and envelope (anti-windup) limits."""
+        # Per-sample cost (issue 14): lists and constants in locals; the clamps written as
+        # the comparisons max/min make (max(a, b): b if b > a else a; min(a, b): b if b < a
+        # else a), so NaN and signed zeros come out as from the builtins.
         info = self.info
         out = list(command)
         t = m.t
+        cut_now, hold, cap, cuts, limited = (
+            self.cut_now,
+            self.hold_until,
+            self.cap,
+            self.cuts,
+            self.limited,
+        )
+        accel, force = obs.accel, obs.force
+        radius = info.wheel_radius
+        depth = self.cut_depth
+        w_max = info.max_wheel_speed
+        taper = 0.98 * w_max
+        omega, available, delivered = m.omega_wheel, m.torque_available, m.torque_delivered
+        margin, t_max, kick = self.windup_margin, info.torque_max, self.cut_kick
+        inf = math.inf
         for i in range(4):
-            self.cut_now[i] = False
-            if t < self.hold_until[i]:
+            cut_now[i] = False
+            if t < hold[i]:
                 # one cut per episode, given cut_hold to act; while the slip still grows the
                 # cap follows the force estimate down (it lags the contact by its filters)
-                if obs.accel[i] > 0.0:
-                    level = (1.0 - self.cut_depth) * info.wheel_radius[i] * max(obs.force[i], 0)
-                    self.cap[i] = min(self.cap[i], level)
+                if accel[i] > 0.0:
+                    f = force[i]
+                    level = (1.0 - depth) * radius[i] * (0 if 0 > f else f)
+                    if level < cap[i]:
+                        cap[i] = level
             elif self.sliding(obs, i, xi_target[i]):
-                self.cuts[i] += 1
-                level = (1.0 - self.cut_depth) * info.wheel_radius[i] * max(obs.force[i], 0.0)
+                cuts[i] += 1
+                f = force[i]
+                level = (1.0 - depth) * radius[i] * (0.0 if 0.0 > f else f)
                 # the estimate lags the contact: at once also cut by cut_ratio of the command
-                self.cap[i] = min(self.cap[i], level, out[i] * (1.0 - self.cut_ratio))
-                self.hold_until[i] = t + self.cut_hold
-                self.cut_now[i] = True
-            elif self.cap[i] < math.inf:
-                self.cap[i] += self.cut_release * m.sample_period
-                if self.cap[i] >= out[i]:
-                    self.cap[i] = math.inf
-            x = min(out[i], self.cap[i])
-            w_max = info.max_wheel_speed
-            om = abs(m.omega_wheel[i])
-            if om > 0.98 * w_max:  # taper to zero between 98 % and 100 % of the limit
-                x *= max(0.0, (w_max - om) / (0.02 * w_max))
-            avail = m.torque_available[i] + self.windup_margin
-            x = max(-avail, min(avail, x))
-            x = max(-info.torque_max, min(info.torque_max, x))
-            self.limited[i] = x
-            if self.cut_kick > 0.0 and self.cap[i] < math.inf:
+                c = cap[i]
+                if level < c:
+                    c = level
+                x = out[i] * (1.0 - self.cut_ratio)
+                cap[i] = x if x < c else c
+                hold[i] = t + self.cut_hold
+                cut_now[i] = True
+            elif cap[i] < inf:
+                cap[i] += self.cut_release * m.sample_period
+                if cap[i] >= out[i]:
+                    cap[i] = inf
+            x = out[i]
+            c = cap[i]
+            if c < x:
+                x = c
+            om = abs(omega[i])
+            if om > taper:  # taper to zero between 98 % and 100 % of the limit
+                q = (w_max - om) / (0.02 * w_max)
+                x *= q if q > 0.0 else 0.0
+            avail = available[i] + margin
+            x = x if x < avail else avail  # max(-avail, min(avail, x))
+            x = x if x > -avail else -avail
+            x = x if x < t_max else t_max
+            x = x if x > -t_max else -t_max
+            limited[i] = x
+            if kick > 0.0 and c < inf:
                 # the drive lags the cap (its torque rise): command below the cap by
                 # cut_kick x the delivered torque's excess, so the torque is down in a few
                 # samples instead of a few rise times (never below 0, never above the cap;
                 # the loops' anti-windup sees ``limited``, not this)
-                excess = m.torque_delivered[i] - self.cap[i]
+                excess = delivered[i] - c
                 if excess > 0.0:
-                    x = max(0.0, min(x, self.cap[i] - self.cut_kick * excess))
+                    q = c - kick * excess
+                    if q < x:
+                        x = q
+                    x = x if x > 0.0 else 0.0
             out[i] = x
         return out
