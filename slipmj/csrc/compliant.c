@@ -29,44 +29,46 @@ typedef struct {
     /* wheel dofs, rotor dofs, wheel qpos, rotor qpos, motors, normal-force sensors; rail dof */
     Py_ssize_t wd[4], ud[4], wq[4], uq[4], a[4], s[4], kr;
     PyObject *state_type; /* slipmj.plant.SampleState */
+    PyObject *envelope_type; /* slipmj.motor.MotorEnvelope: its limit() is known */
     PyObject *keep;       /* what the pointers point into */
 } Compliant;
 
 static PyObject *s_law, *s_dt, *s_r, *s_big_r, *s_friction, *s_contacts, *s_tolerance, *s_m_w,
     *s_m_rot, *s_b_w, *s_b_rot, *s_damping_c, *s_coef_a, *s_coef_b, *s_coef_k, *s_coef_ae,
-    *s_m_rail, *s_b_rail, *s_induction, *s_envelope, *s_motor_state, *s_cache, *s_shaft_friction,
-    *s_pre_step, *s_steps, *s_limit, *s_time_constant, *s_steady_torque, *s_motor_work,
-    *s_creep_dissipation, *s_bearing_dissipation, *s_coupling_dissipation, *s_command,
-    *s_torque, *s_creep_force, *s_coupling_torque, *s_law_state, *s_backward_euler,
-    *s_diverged;
+    *s_m_rail, *s_b_rail, *s_induction, *s_envelope, *s_motor_state, *s_cache,
+    *s_shaft_friction, *s_pre_step, *s_steps, *s_enabled, *s_limit, *s_time_constant,
+    *s_steady_torque, *s_motor_work, *s_creep_dissipation, *s_bearing_dissipation,
+    *s_coupling_dissipation, *s_command, *s_torque, *s_creep_force, *s_coupling_torque,
+    *s_law_state, *s_backward_euler, *s_diverged;
 
 static void Compliant_dealloc(Compliant *self)
 {
     Py_XDECREF(self->state_type);
+    Py_XDECREF(self->envelope_type);
     Py_XDECREF(self->keep);
     Py_TYPE(self)->tp_free((PyObject *)self);
 }
 
 /* Compliant(step1, step2, model, data, qpos, qvel, qfrc_applied, ctrl, sensordata,
              ((wheel dofs), (rotor dofs), (wheel qpos), (rotor qpos), (motors), (sensors),
-              rail dof), (nq, nv, nu, nsensordata), SampleState, keep) */
+              rail dof), (nq, nv, nu, nsensordata), SampleState, MotorEnvelope, keep) */
 static PyObject *Compliant_new(PyTypeObject *type, PyObject *args, PyObject *kwds)
 {
     void *p1, *p2, *pm, *pd, *pq, *pv, *pf, *pc, *ps;
     Py_ssize_t wd[4], ud[4], wq[4], uq[4], a[4], s[4], kr, nq, nv, nu, ns;
-    PyObject *state_type, *keep;
+    PyObject *state_type, *envelope_type, *keep;
     if (kwds != NULL && PyDict_GET_SIZE(kwds) > 0) {
         PyErr_SetString(PyExc_TypeError, "Compliant() takes positional arguments only");
         return NULL;
     }
     if (!PyArg_ParseTuple(
             args,
-            "O&O&O&O&O&O&O&O&O&((nnnn)(nnnn)(nnnn)(nnnn)(nnnn)(nnnn)n)(nnnn)OO:Compliant",
+            "O&O&O&O&O&O&O&O&O&((nnnn)(nnnn)(nnnn)(nnnn)(nnnn)(nnnn)n)(nnnn)OOO:Compliant",
             to_pointer, &p1, to_pointer, &p2, to_pointer, &pm, to_pointer, &pd, to_pointer,
             &pq, to_pointer, &pv, to_pointer, &pf, to_pointer, &pc, to_pointer, &ps, &wd[0],
             &wd[1], &wd[2], &wd[3], &ud[0], &ud[1], &ud[2], &ud[3], &wq[0], &wq[1], &wq[2],
             &wq[3], &uq[0], &uq[1], &uq[2], &uq[3], &a[0], &a[1], &a[2], &a[3], &s[0], &s[1],
-            &s[2], &s[3], &kr, &nq, &nv, &nu, &ns, &state_type, &keep))
+            &s[2], &s[3], &kr, &nq, &nv, &nu, &ns, &state_type, &envelope_type, &keep))
         return NULL;
     if (check_index(kr, nv, "dof") < 0)
         return NULL;
@@ -103,6 +105,8 @@ static PyObject *Compliant_new(PyTypeObject *type, PyObject *args, PyObject *kwd
     self->kr = kr;
     Py_INCREF(state_type);
     self->state_type = state_type;
+    Py_INCREF(envelope_type);
+    self->envelope_type = envelope_type;
     Py_INCREF(keep);
     self->keep = keep;
     return (PyObject *)self;
@@ -248,7 +252,18 @@ static PyObject *Compliant_run_steps(Compliant *self, PyObject *const *args, Py_
         (env = PyObject_GetAttr(plant, s_envelope)) == NULL)
         goto fail;
     const int induction = mot != Py_None;
-    if (!induction && (limit = PyObject_GetAttr(env, s_limit)) == NULL)
+    /* MotorEnvelope.limit of a disabled envelope returns the command itself (an ideal
+       torque source): the Python loop's call is then skipped, the same object held */
+    int pass_through = 0;
+    if (!induction && (PyObject *)Py_TYPE(env) == self->envelope_type) {
+        if ((tmp = PyObject_GetAttr(env, s_enabled)) == NULL)
+            goto fail;
+        pass_through = PyObject_Not(tmp);
+        Py_CLEAR(tmp);
+        if (pass_through < 0)
+            goto fail;
+    }
+    if (!induction && !pass_through && (limit = PyObject_GetAttr(env, s_limit)) == NULL)
         goto fail;
     if (induction) {
         double tc;
@@ -365,7 +380,16 @@ static PyObject *Compliant_run_steps(Compliant *self, PyObject *const *args, Py_
                     goto fail;
             }
         }
-        if (!induction) {
+        if (pass_through) {
+            for (int i = 0; i < 4; i++) {
+                Py_INCREF(cm[i]);
+                replace(&t[i], cm[i]);
+            }
+            for (int i = 0; i < 4; i++)
+                td[i] = as_double(t[i], &err);
+            if (err)
+                goto fail;
+        } else if (!induction) {
             for (int i = 0; i < 4; i++) {
                 PyObject *la[3] = {NULL, cm[i], PyFloat_FromDouble(u[i])};
                 if (la[2] == NULL)
@@ -585,6 +609,7 @@ PyMODINIT_FUNC PyInit__slipmj_compliant(void)
     INTERN(s_shaft_friction, "shaft_friction");
     INTERN(s_pre_step, "pre_step");
     INTERN(s_steps, "steps");
+    INTERN(s_enabled, "enabled");
     INTERN(s_limit, "limit");
     INTERN(s_time_constant, "time_constant");
     INTERN(s_steady_torque, "steady_torque");

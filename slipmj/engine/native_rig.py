@@ -18,6 +18,7 @@ import mujoco
 import numpy as np
 
 from slipmj import native
+from slipmj.motor import MotorEnvelope
 from slipmj.plant import SampleState
 
 __all__ = ["compliant_kernel", "mujoco_step_functions", "rig_kernel"]
@@ -94,6 +95,7 @@ def compliant_kernel(plant):
         layout,
         (m.nq, m.nv, m.nu, m.nsensordata),
         SampleState,
+        MotorEnvelope,  # a disabled one's limit() returns the command: not called
         (m, d, *arrays),  # kept alive with the kernel
     )
 
