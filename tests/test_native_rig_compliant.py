@@ -211,15 +211,19 @@ def test_divergence_and_mujoco_warning_messages():
 
 
 @needs_kernel
-@pytest.mark.parametrize("overrides", [CATALOGUE, FRICTION], ids=["catalogue", "friction"])
-def test_no_reference_leak_per_step(overrides):
-    plant = make_compliant_plant(_params(overrides), motor="rated")
+@pytest.mark.parametrize(
+    ("overrides", "motor"),
+    [(CATALOGUE, "ideal"), (FRICTION, "rated"), (STIFF, "induction")],
+    ids=["catalogue-ideal", "friction-rated", "induction"],
+)
+def test_no_reference_leak_per_step(overrides, motor):
+    plant = make_compliant_plant(_params(overrides), motor=motor)
     plant.reset([90.0] * 4, 12.0)
     _leak_run(plant, 200)
     refs = (sys.getrefcount(plant.law), [sys.getrefcount(c) for c in plant.contacts])
     blocks = sys.getallocatedblocks()
     redo0 = plant.iterations
     _leak_run(plant, 2000)  # 20 000 steps
-    assert plant.iterations > redo0
+    assert plant.iterations > redo0 or motor == "induction"  # (its torque ignores commands)
     assert sys.getallocatedblocks() - blocks < 500
     assert (sys.getrefcount(plant.law), [sys.getrefcount(c) for c in plant.contacts]) == refs
