@@ -16,8 +16,7 @@ from slipmj.viz.rrdread import read_component, read_scalars
 
 
 def test_run_streams_in_chunks_while_it_computes(tmp_path, monkeypatch):
-    # [s] many chunks in a short run (0.6 s of the rig computes in ~0.1 s with its kernel)
-    monkeypatch.setattr(live, "CHUNK_INTERVAL_S", 0.005)
+    monkeypatch.setattr(live, "CHUNK_INTERVAL_S", 0.02)  # [s] many chunks in a short run
     cfg = resolve_run("paper-case1", model="rig", control="axle", t_end=0.6)
     sinks = []
 
