@@ -130,3 +130,15 @@ def quiet_mujoco_log() -> None:
     log = mujoco.MjLogConfig.get()
     log.logto_file, log.logto_console = False, False
     log.set()
+
+
+def first_mujoco_warning(data: mujoco.MjData) -> str | None:
+    """The name of the first MuJoCo warning raised in ``data`` since its reset (bad
+    qpos/qvel/qacc resets the state, a full contact or constraint buffer drops forces: the run
+    is no longer the rig's), or None. Reads the counters as one array (``d.warning.number``,
+    ~1 us; iterating ``d.warning``'s structs costs ~80 us)."""
+    numbers = data.warning.number
+    if not numbers.any():
+        return None
+    kind = next(k for k, count in enumerate(numbers.tolist()) if count > 0)
+    return mujoco.mjtWarning(kind).name
