@@ -186,6 +186,55 @@ class VectorSlipController:
         self.driver = np.where(ctl, k + 1.0, self.driver)
         return self.torque
 
+    def native(self, kern, sims: np.ndarray, omega_rail: np.ndarray):
+        """This controller as the C kernel's ``Controller`` (slipmj/csrc/rigbatch.c: the
+        same steps as :meth:`update`), from its present state on: the kernel reads the
+        speeds of simulations ``sims`` of the batch and updates the state arrays here in place
+        (``telemetry()`` reads them), so :meth:`update` must not be called afterwards.
+        ``omega_rail``: the batch's (B,) rail speeds the kernel reads (the schedules')."""
+        f = np.ascontiguousarray
+        for name in ("torque", "creepage", "slip_error", "slip_rate", "torque_rate", "driver"):
+            setattr(self, name, np.array(getattr(self, name), dtype=float))
+        xs, ixs = np.array(self.xs, dtype=float), np.array(self.ixs, dtype=float)
+        targets = None
+        if self.any_schedule:
+            sched, rr = self.schedule, self.rr
+
+            def targets() -> None:  # as _targets, into the kernel's arrays
+                ss = sched.sims
+                x = sched(np.abs(rr[ss] * omega_rail[sims[ss], None]))
+                xs[ss] = x
+                ixs[ss] = 1.0 / x
+
+        s = self.surface
+        grid = (s.ne, s.nr, s.e0, s.e1, s.r0, s.r1, s.ie, s.ir) if s else (2, 2, 0, 1, 0, 1, 1, 1)
+        arrays = {
+            "ts": f(self.ts[:, 0]),
+            "alpha": f(self.alpha[:, 0]),
+            "step": f(self.step[:, 0]),
+            "inv_rs": f(self.inv_rs[:, 0]),
+            "lo": f(self.lo[:, 0]),
+            "hi": f(self.hi[:, 0]),
+            "vmin": f(self.vmin[:, 0]),
+            "sign": f(self.sign.reshape(-1)),
+            "r": f(self.r, dtype=float),
+            "rr": f(self.rr, dtype=float),
+            "xs": xs,
+            "ixs": ixs,
+            "controlled": self.controlled.astype(float),
+            "members": self.members.reshape(len(sims), 16).astype(float),
+            "torque": self.torque,
+            "creepage": self.creepage,
+            "slip_error": self.slip_error,
+            "slip_rate": self.slip_rate,
+            "torque_rate": self.torque_rate,
+            "driver": self.driver,
+            "corners": f(s.corners if s else np.zeros((1, 4)), dtype=float),
+        }
+        self._native_arrays = arrays  # the kernel holds their buffers; keep them alive
+        idx = [int(b) for b in sims]
+        return kern.Controller(idx, targets, grid, self.any_control, self.primed, arrays)
+
     def telemetry(self) -> np.ndarray:
         return np.concatenate(
             [

@@ -12,9 +12,11 @@ import mujoco
 import mujoco.batch
 import numpy as np
 
+from slipmj import native
 from slipmj.contact import MIN_ROLLING_SPEED
 from slipmj.contact.laws import contact_arrays
 from slipmj.engine.batch_control import VectorSlipController
+from slipmj.engine.batch_native import native_loop
 from slipmj.engine.plant import RigPlant
 from slipmj.errors import SimulationDiverged
 from slipmj.plant import SNAPSHOT_WIDTH
@@ -96,6 +98,7 @@ class BatchRun:
         # views, not fancy-index copies, where the indices are evenly spaced (the rig's are)
         wd, kr = _index(rig.wheel_dofs), rig.rail_dof
         motors, sadr = _index(rig.motor_ids), _index(rig.normal_force_adr)
+        self.sadr_index = sadr
         bt.reset(keyframe=rig.home_key, stage=mujoco.mjtStage.mjSTAGE_NONE)
         for b, c in enumerate(cfgs):
             qvel[b, wd] = c.scenario.omega_wheel
@@ -140,6 +143,12 @@ class BatchRun:
             u = self._sample(u, o, o5)
             self._record_tele(alive)
         chunk_start = np.zeros(nb, dtype=int)
+        kern = native.kernel("rigbatch")
+        if kern is not None:  # the same loop in C (slipmj/csrc/rigbatch.c)
+            state = (qpos, qvel, qfrc, ctrl, sens, last_qpos, o, o5, u, E, H, w, V)
+            native_loop(self, kern, state, events, alive, chunk_start)
+            self.ke1 = self._kinetic(last_qpos)
+            return
         q, r, bw, br = self.q, self.r, self.bw, self.br
         law, mu, contacts, limited = self.law.vectorized, self.mu, self.contacts, self.limited
         step, vel = bt.step, mujoco.mjtStage.mjSTAGE_VEL
