@@ -13,13 +13,21 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from slipmj.engine import batch_loop
+from slipmj.engine import batch_loop, batch_native
 from slipmj.engine.batch import simulate_batch
 from slipmj.engine.plant import RigPlant
 from slipmj.run import resolve_run
 from slipmj.scenarios.model import FrictionEvent
 
 pytest.importorskip("_slipmj_rigbatch")
+
+
+@pytest.fixture(autouse=True, params=["vectorised law", "scalar law"])
+def law_path(request, monkeypatch):
+    """Every test through both of the kernel's law paths: the vectorised form once per
+    evaluation, and the scalar law per contact (small batches)."""
+    below = 0 if request.param == "vectorised law" else 10**6
+    monkeypatch.setattr(batch_native, "SCALAR_LAW_BELOW", below)
 
 
 def _same(a, b, where: str) -> None:

@@ -178,6 +178,10 @@ static int loop_init(Loop *self, PyObject *args, PyObject *kw)
         self->law_in[i] = PyDict_GetItemString(arrays, law_names[i]);
         Py_INCREF(self->law_in[i]);
     }
+    if (PyList_Check(contacts) && PyList_GET_SIZE(contacts) != 4 * self->nb) {
+        PyErr_SetString(PyExc_ValueError, "contacts: a list of B x 4 (the scalar law's)");
+        return -1;
+    }
     Py_INCREF(step), Py_INCREF(law), Py_INCREF(contacts), Py_INCREF(sample), Py_INCREF(redo);
     self->step = step, self->law = law, self->contacts = contacts;
     self->sample = sample, self->redo = redo;
@@ -191,9 +195,46 @@ static int loop_init(Loop *self, PyObject *args, PyObject *kw)
     return 0;
 }
 
-/* law(a, b, N, mu, contacts) into out_f, out_d (B, 4) */
-static int call_law(Loop *self, PyObject *a, PyObject *b, Arr *out_f, Arr *out_d)
+/* the scalar law per contact: law(w, V, N, mu, contact) -> (F, dF/dw), for the simulations
+   not skipped (skip: this step's cache hits, or NULL) */
+static int call_law_scalar(Loop *self, const double *a, const double *b, double *out_f,
+                           double *out_d, const unsigned char *skip)
 {
+    const double *N = self->a[A_N].p, *mu = self->a[A_MU].p;
+    for (Py_ssize_t s = 0; s < self->nb; s++) {
+        if (skip != NULL && skip[s]) continue;
+        for (int i = 0; i < 4; i++) {
+            const Py_ssize_t j = 4 * s + i;
+            PyObject *args[5] = {PyFloat_FromDouble(a[j]), PyFloat_FromDouble(b[j]),
+                                 PyFloat_FromDouble(N[j]), PyFloat_FromDouble(mu[j]),
+                                 PyList_GET_ITEM(self->contacts, j)};
+            PyObject *res = NULL;
+            if (args[0] && args[1] && args[2] && args[3])
+                res = PyObject_Vectorcall(self->law, args, 5, NULL);
+            for (int k = 0; k < 4; k++) Py_XDECREF(args[k]);
+            if (res == NULL) return -1;
+            if (!PyTuple_Check(res) || PyTuple_GET_SIZE(res) != 2) {
+                Py_DECREF(res);
+                PyErr_SetString(PyExc_ValueError, "the law's result: (force, slope)");
+                return -1;
+            }
+            out_f[j] = PyFloat_AsDouble(PyTuple_GET_ITEM(res, 0));
+            out_d[j] = PyFloat_AsDouble(PyTuple_GET_ITEM(res, 1));
+            Py_DECREF(res);
+            if (PyErr_Occurred()) return -1;
+        }
+    }
+    return 0;
+}
+
+/* law(a, b, N, mu, contacts) into out_f, out_d (B, 4): the vectorised form on whole arrays,
+   or (contacts a list of B x 4 ContactCoefficients) the scalar law per contact */
+static int call_law(Loop *self, int end, Arr *out_f, Arr *out_d, const unsigned char *skip)
+{
+    PyObject *a = self->law_in[end ? 3 : 0], *b = self->law_in[end ? 4 : 1];
+    if (PyList_Check(self->contacts))
+        return call_law_scalar(self, self->a[end ? A_X : A_W].p, self->a[end ? A_PP : A_V].p,
+                               out_f->p, out_d->p, skip);
     PyObject *mu = (PyObject *)self->a[A_MU].view.obj;
     PyObject *args[5] = {a, b, self->law_in[2], mu, self->contacts};
     PyObject *res = PyObject_Vectorcall(self->law, args, 5, NULL);
@@ -485,7 +526,7 @@ static PyObject *loop_run(Loop *self, PyObject *args)
             if (!hit) all_hit = 0;
         }
         if (!all_hit) {
-            if (call_law(self, self->law_in[0], self->law_in[1], &self->a[A_F], &self->a[A_D]) < 0)
+            if (call_law(self, 0, &self->a[A_F], &self->a[A_D], hits) < 0)
                 return NULL;
         }
         for (Py_ssize_t b = 0; b < nb; b++) {
@@ -533,7 +574,7 @@ static PyObject *loop_run(Loop *self, PyObject *args)
             }
         }
         /* the law at the predicted end of the step (the next step's F, D) */
-        if (call_law(self, self->law_in[3], self->law_in[4], &self->a[A_E], &self->a[A_H]) < 0)
+        if (call_law(self, 1, &self->a[A_E], &self->a[A_H], NULL) < 0)
             return NULL;
         for (Py_ssize_t b = 0; b < nb; b++) {
             int over = 0;

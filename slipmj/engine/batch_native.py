@@ -16,6 +16,13 @@ from functools import partial
 import mujoco
 import numpy as np
 
+SCALAR_LAW_BELOW = 12
+"""Batches of fewer simulations call the law per contact (its scalar call) from the kernel;
+larger ones its vectorised form once per evaluation. Measured in one process (CPU, rig loop,
+load ~2): B = 8 scalar 10.4 vs vectorised 12.9 us per simulation-step; B = 16 10.1 vs 9.5;
+B = 48 13.4 vs 10.3 (numpy's fixed cost per call is shared by B, the scalar call's is not).
+Both give the same doubles (tests/test_batch_native.py)."""
+
 
 def native_loop(run, kern, state, events: dict, alive: np.ndarray, chunk_start) -> None:
     """Steps 0 .. n_total of ``run`` (a BatchRun after its set-up) through the kernel.
@@ -104,10 +111,14 @@ def native_loop(run, kern, state, events: dict, alive: np.ndarray, chunk_start) 
         [int(i) for i in rig.normal_force_adr],
     )
     ctl = bool(run.ctl)
+    if nb < SCALAR_LAW_BELOW:  # the law per contact (its scalar call): see SCALAR_LAW_BELOW
+        law, contacts = run.law, [c for p in run.plants for c in p.contacts]
+    else:
+        law, contacts = run.law.vectorized, run.contacts
     loop = kern.Loop(
         step,
-        run.law.vectorized,
-        run.contacts,
+        law,
+        contacts,
         sample if ctl else None,
         redo,
         idx,
