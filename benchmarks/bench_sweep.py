@@ -13,6 +13,11 @@ processes:
   ``--sample K`` only every K-th run is timed (half before, half after the sweeps, so both
   see the same machine load) and the total is extrapolated -- the script says so.
 
+The one-by-one runs take the single run's C kernel (slipmj/csrc/rig.c) when it is built, as
+``simulate`` does; ``--python-single`` also times them with ``SLIPMJ_NATIVE=off`` (the Python
+loop) for the ratio against that. Every line gives the load average (1 min) at its end: on a
+shared machine read the CPU ratios, not the wall times.
+
 Peak memory: the largest resident set of this process and of any worker. ``--full`` is the
 issue's acceptance case: 100 rig runs of 200 s (sample 10), then 1000 reference runs of
 200 s. Run from the repository root: ``PYTHONPATH=. python benchmarks/bench_sweep.py``
@@ -22,6 +27,7 @@ issue's acceptance case: 100 rig runs of 200 s (sample 10), then 1000 reference 
 from __future__ import annotations
 
 import argparse
+import os
 import resource
 import tempfile
 import time
@@ -50,12 +56,26 @@ def _cpu() -> float:
     return s.ru_utime + s.ru_stime + c.ru_utime + c.ru_stime
 
 
-def one_by_one(runs) -> tuple[float, float]:
-    """(wall, CPU) seconds for simulate() of these runs in this process."""
-    t0, c0 = time.perf_counter(), _cpu()
-    for r in runs:
-        simulate(resolve(r), visual=False)
-    return time.perf_counter() - t0, _cpu() - c0
+def one_by_one(runs, native: bool = True) -> tuple[float, float]:
+    """(wall, CPU) seconds for simulate() of these runs in this process (``native`` False:
+    with SLIPMJ_NATIVE=off, the single run's Python loop)."""
+    before = os.environ.get("SLIPMJ_NATIVE")
+    if not native:
+        os.environ["SLIPMJ_NATIVE"] = "off"
+    try:
+        t0, c0 = time.perf_counter(), _cpu()
+        for r in runs:
+            simulate(resolve(r), visual=False)
+        return time.perf_counter() - t0, _cpu() - c0
+    finally:
+        if before is None:
+            os.environ.pop("SLIPMJ_NATIVE", None)
+        else:
+            os.environ["SLIPMJ_NATIVE"] = before
+
+
+def _load() -> str:
+    return f"load {os.getloadavg()[0]:.1f}"
 
 
 def timed_sweep(spec: Path, out: Path, workers: int, batch_size: int | None):
@@ -76,10 +96,12 @@ def bench(model: str, n_runs: int, t_end: float, workers: int, sample: int, args
         print(f"\n{n} {model} runs of {t_end:g} s (paper-case1, {k} mu x {len(MODES)} mechanisms)")
         first, second = runs[::sample][::2], runs[::sample][1::2]
         a, ca = one_by_one(first)
+        if args.python_single:
+            pa, pca = one_by_one(first, native=False)
         sweep, cpu, info = timed_sweep(spec, Path(tmp) / "out", workers, args.batch_size)
         print(
             f"  sweep, batches ({args.batch_size or 'one per worker'}): {sweep:.1f} s wall, "
-            f"{cpu:.1f} s CPU, {workers} workers ({info['counts']})"
+            f"{cpu:.1f} s CPU, {workers} workers ({info['counts']}); {_load()}"
         )
         per_run = None
         if args.per_run:
@@ -91,8 +113,16 @@ def bench(model: str, n_runs: int, t_end: float, workers: int, sample: int, args
         est = "" if sample == 1 else f" (extrapolated from {timed} runs timed)"
         print(
             f"  one by one in this process: {(a + b) / timed:.2f} s/run -> {serial:.1f} s wall, "
-            f"{serial_cpu:.1f} s CPU{est}"
+            f"{serial_cpu:.1f} s CPU{est}; {_load()}"
         )
+        if args.python_single:
+            pb, pcb = one_by_one(second, native=False)
+            p_wall, p_cpu = (pa + pb) / timed * n, (pca + pcb) / timed * n
+            print(
+                f"  one by one, the single run's Python loop (SLIPMJ_NATIVE=off): "
+                f"{(pa + pb) / timed:.2f} s/run -> {p_wall:.1f} s wall, {p_cpu:.1f} s CPU: "
+                f"{p_wall / sweep:.2f}x wall, {p_cpu / cpu:.2f}x CPU the sweep's; {_load()}"
+            )
         print(f"  ratio one-by-one / sweep: {serial / sweep:.2f}x wall")
         # on a machine with nothing else running, the workers' CPU divides over the cores
         print(
@@ -122,6 +152,9 @@ def main() -> None:
     ap.add_argument("--sample", type=int, default=4, help="time every K-th run one by one")
     ap.add_argument("--batch-size", type=int, default=None, help="default: one per worker")
     ap.add_argument("--per-run", action="store_true", help="also one run per worker task")
+    ap.add_argument(
+        "--python-single", action="store_true", help="also one by one with SLIPMJ_NATIVE=off"
+    )
     ap.add_argument("--reference", type=int, default=0, help="then N reference-model runs")
     ap.add_argument("--full", action="store_true", help="the acceptance case (see above)")
     args = ap.parse_args()

@@ -186,8 +186,14 @@ def _pending(n, **kwargs):
 def test_batches_are_one_per_worker_by_default(monkeypatch):
     from slipmj.sweep import run as sweep_run
 
+    # rig batches: at most RIG_BATCH runs, the same number of batches per worker
     sizes = [len(t) for t in sweep_run.plan_tasks(_pending(100), workers=2)]
-    assert sizes == [50, 50]
+    assert sizes == [17] * 5 + [15] and sweep_run.RIG_BATCH == 24
+    assert [len(t) for t in sweep_run.plan_tasks(_pending(40), workers=2)] == [20, 20]
+    assert [len(t) for t in sweep_run.plan_tasks(_pending(100), workers=4)] == [13] * 7 + [9]
+    # reference batches: one per worker
+    reference = _pending(100, model="reference")
+    assert [len(t) for t in sweep_run.plan_tasks(reference, workers=2)] == [50, 50]
     # too few runs per worker for a batch to pay: one run per task
     assert [len(t) for t in sweep_run.plan_tasks(_pending(6), workers=2)] == [1] * 6
     # an explicit size; equal shares

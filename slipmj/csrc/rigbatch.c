@@ -93,6 +93,17 @@ static int get_arr(PyObject *obj, Arr *out, Py_ssize_t rows, Py_ssize_t min_cols
     return 0;
 }
 
+/* an array's first dimension (its shape[0]), or -1 with an exception set */
+static Py_ssize_t first_dim(PyObject *obj)
+{
+    Py_buffer v;
+    if (PyObject_GetBuffer(obj, &v, PyBUF_RECORDS_RO) < 0) return -1;
+    Py_ssize_t n = v.ndim >= 1 ? v.shape[0] : -1;
+    PyBuffer_Release(&v);
+    if (n < 0) PyErr_SetString(PyExc_ValueError, "an array of at least one dimension is needed");
+    return n;
+}
+
 static int get_ints(PyObject *seq, int *out, int n, const char *name)
 {
     PyObject *fast = PySequence_Fast(seq, name);
@@ -139,10 +150,11 @@ static int loop_init(Loop *self, PyObject *args, PyObject *kw)
         PyErr_SetString(PyExc_KeyError, "o");
         return -1;
     }
-    PyObject *shape = PyObject_GetAttrString(bw, "shape");
-    if (shape == NULL) return -1;
-    self->nb = PyLong_AsSsize_t(PyTuple_GetItem(shape, 0));
-    Py_DECREF(shape);
+    if (self->hit != NULL) {
+        PyErr_SetString(PyExc_RuntimeError, "Loop is initialised once");
+        return -1;
+    }
+    self->nb = first_dim(bw);
     if (self->nb < 0) return -1;
     PyObject *qpos = PyDict_GetItemString(arrays, "qpos");
     if (qpos == NULL) {
@@ -323,6 +335,10 @@ static int ctl_init(Ctl *self, PyObject *args, PyObject *kw)
                           &self->e0, &self->e1, &self->r0, &self->r1, &self->ie, &self->ir,
                           &any_control, &primed, &PyDict_Type, &arrays))
         return -1;
+    if (self->sims != NULL) {
+        PyErr_SetString(PyExc_RuntimeError, "Controller is initialised once");
+        return -1;
+    }
     PyObject *fast = PySequence_Fast(sims, "sims");
     if (fast == NULL) return -1;
     self->n = PySequence_Fast_GET_SIZE(fast);
@@ -352,10 +368,7 @@ static int ctl_init(Ctl *self, PyObject *args, PyObject *kw)
         }
         Py_ssize_t rows = self->n, cols = i <= C_SIGN ? 1 : (i == C_MEMBERS ? 16 : 4);
         if (i == C_CORNERS) {
-            PyObject *shape = PyObject_GetAttrString(o, "shape");
-            if (shape == NULL) return -1;
-            rows = PyLong_AsSsize_t(PyTuple_GetItem(shape, 0));
-            Py_DECREF(shape);
+            rows = first_dim(o);
             if (rows < 0) return -1;
             self->ncells = rows;
         }

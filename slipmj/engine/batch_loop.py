@@ -4,6 +4,10 @@ Per step, over all B x 4 contacts in numpy: the linearly-implicit creep solve of
 :class:`slipmj.engine.RigPlant` (the same operations in the same order), the law at the
 start and at the predicted end of the step, the acceptance test; a simulation whose step
 crossed the adhesion peak is redone by its own plant's backward-Euler solve (scalar, rare).
+
+With the C kernel built (slipmj/csrc/rigbatch.c; :mod:`slipmj.engine.batch_native`) the loop
+body runs there, the same operations per element, and the paper's controller with it; this
+numpy loop is the fallback (``SLIPMJ_NATIVE=off``, or no C compiler) and the kernel's oracle.
 """
 
 from __future__ import annotations

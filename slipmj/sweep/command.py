@@ -62,7 +62,7 @@ def add_sweep_parser(sub) -> None:
         default=None,
         metavar="N",
         help="most runs stepped together in one batch (rig: mujoco.batch; reference: numpy); "
-        "default: one batch per worker (docs/performance.md)",
+        "default: one batch per worker, rig batches of at most 24 (docs/performance.md)",
     )
     p.add_argument("--quiet", action="store_true", help="no progress bar")
 

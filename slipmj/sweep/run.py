@@ -4,7 +4,8 @@ Runs that can share a batch -- rig runs on :func:`slipmj.engine.batch.simulate_b
 (mujoco.batch), fixed-step reference runs on
 :func:`slipmj.reference.batch.simulate_reference_batch` (numpy): a shipped law, the same
 steps, motor, and the paper's controller or none -- go to one worker as a batch, by default
-one batch per worker (:func:`plan_tasks`); the others run one by one
+one batch per worker, rig batches split further to at most :data:`RIG_BATCH` runs
+(:func:`plan_tasks`); the others run one by one
 (:func:`slipmj.run.simulate`). Every result equals its single run. Each finished run is
 written at once to ``DIR/runs/<id>/summary.json`` (atomically), so an interrupted sweep
 resumes where it stopped; the tables and figures are rebuilt from those files at the end
@@ -37,10 +38,20 @@ MAX_BATCH = 1000
 """Most runs in one batch, whatever their length."""
 
 MIN_BATCH = 4
-"""Fewest runs worth a batch when the size is chosen automatically: a batch's fixed cost per
-step (its ~150 numpy calls) must be shared. Measured per core under load (rig, CPU time):
-B = 4 about break-even with a single run's loop (1.1x), B = 8 1.9x, B = 16 2.8x
-(docs/performance.md)."""
+"""Fewest runs worth a batch when the size is chosen automatically. With the rig batch's C
+kernel (slipmj/csrc/rigbatch.c) a batch of 2-8 costs about what a single run with its own
+kernel does per simulation-step (both ~12 us of CPU at load 7; the batch's controller is in
+C, its law called per contact); the numpy loop (no C compiler) needs more: B = 4 about
+break-even with a single run's loop, B = 8 1.9x, B = 16 2.8x (docs/performance.md)."""
+
+RIG_BATCH = 24
+"""Most rig runs in one batch when the size is chosen automatically (then several batches per
+worker, a whole multiple of the workers). Each simulation of a MuJoCo batch has its own
+MjData; past ~20 they outgrow the core's cache and MuJoCo's step gets dearer per simulation
+faster than the law's one vectorised call gets cheaper. Measured (rig loop with the kernel,
+CPU per simulation-step, one process, mu x mechanism mix): B = 16 / 48: 9.5 / 10.3 us at
+load 1.4; B = 16 / 48 / 100: 10.3 / 11.0 / 10.7 at load 3; B = 16 / 24 / 48: 11.5 / 12.5 /
+13.5 at load 7.5. Reference batches (numpy over (B, 4)) keep one batch per worker."""
 
 
 def batch_key(config) -> tuple | None:
@@ -162,8 +173,9 @@ def plan_tasks(
     """Group runs that can share a batch; runs that cannot are tasks of one run.
 
     batch_size None (the default): one batch per worker -- a group of n runs is split in
-    ceil(n / workers)-run batches (at most :func:`max_batch`), or runs one per task when
-    that is under :data:`MIN_BATCH`. A number: batches of up to that many runs. Runs stay
+    ceil(n / workers)-run batches (at most :func:`max_batch`; rig batches at most
+    :data:`RIG_BATCH`, in a whole multiple of the workers), or runs one per task when that
+    is under :data:`MIN_BATCH`. A number: batches of up to that many runs. Runs stay
     in spec order within a batch."""
     groups: dict[Any, list[tuple[RunSpec, Any]]] = defaultdict(list)
     tasks: list[list[RunSpec]] = []
@@ -179,6 +191,10 @@ def plan_tasks(
         cap = max_batch(members[0][1], keep_series)
         if batch_size is None:
             size = math.ceil(len(runs) / workers)
+            if members[0][1].model == "rig" and size > RIG_BATCH:
+                # several batches per worker, the same number for each
+                n_tasks = math.ceil(math.ceil(len(runs) / RIG_BATCH) / workers) * workers
+                size = math.ceil(len(runs) / n_tasks)
             size = 1 if size < MIN_BATCH else min(size, cap)
         else:
             size = max(1, min(batch_size, cap))
@@ -236,7 +252,8 @@ def run_sweep(
     workers: local processes (default: the CPU count; 1 runs in this process); with a
     scheduler, the workers to plan batches for (default: the cluster's worker threads);
     scheduler: a Dask scheduler address (tcp://HOST:PORT) instead of local processes;
-    batch_size: most runs per batch (None: one batch per worker, see :func:`plan_tasks`).
+    batch_size: most runs per batch (None: one batch per worker, rig batches split further,
+    see :func:`plan_tasks`).
     """
     from slipmj.sweep.results import write_results
 
