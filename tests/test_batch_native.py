@@ -22,12 +22,14 @@ from slipmj.scenarios.model import FrictionEvent
 pytest.importorskip("_slipmj_rigbatch")
 
 
-@pytest.fixture(autouse=True, params=["vectorised law", "scalar law"])
-def law_path(request, monkeypatch):
-    """Every test through both of the kernel's law paths: the vectorised form once per
-    evaluation, and the scalar law per contact (small batches)."""
+@pytest.fixture(autouse=True, params=["vectorised law", "scalar law", "records in Python"])
+def kernel_path(request, monkeypatch):
+    """Every test through the kernel's paths: the law's vectorised form once per evaluation
+    or the scalar law per contact (small batches); records and energy folds in the kernel or
+    at chunk ends in Python."""
     below = 0 if request.param == "vectorised law" else 10**6
     monkeypatch.setattr(batch_native, "SCALAR_LAW_BELOW", below)
+    monkeypatch.setattr(batch_native, "RECORDS_IN_KERNEL", request.param != "records in Python")
 
 
 def _same(a, b, where: str) -> None:

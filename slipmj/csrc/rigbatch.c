@@ -51,6 +51,13 @@ typedef struct {
     PyObject *law_in[5]; /* the law's arguments for the start (w, V, N, mu) and end (x, P) */
     Py_ssize_t nb, nq;
     unsigned char *hit; /* (B,): this step's cache hits */
+    /* set_records(): the record samples and energy folds in the kernel (else the caller's) */
+    Arr rec[6]; /* rows (B, n_rec * width), n_rows (B,), energy (B, 3), chunk_start (B,),
+                   ev_mask (B,), telemetry (B, n_rec * 24) */
+    int has_rec, has_tele;
+    long rec_every;
+    Py_ssize_t width, n_rec;
+    double vmin; /* slipmj.contact.MIN_ROLLING_SPEED: the creepage's floor on |V| */
     int wd[4], kr, motors[4], sadr[4];
     double h;
     int limited;
@@ -60,6 +67,8 @@ static void loop_dealloc(Loop *self)
 {
     for (int i = 0; i < N_ARR; i++)
         if (self->a[i].held) PyBuffer_Release(&self->a[i].view);
+    for (int i = 0; i < 6; i++)
+        if (self->rec[i].held) PyBuffer_Release(&self->rec[i].view);
     Py_XDECREF(self->step);
     Py_XDECREF(self->law);
     Py_XDECREF(self->contacts);
@@ -493,14 +502,128 @@ static PyTypeObject CtlType = {
 
 #define E4(name) (self->a[name].p)
 
-/* run(k, kend, n_total, ctl_every) -> k1: steps k .. kend-1 (BatchRun.run's loop body without
-   its events, records and energy folds, which stay in Python at chunk ends); returns early, at
-   the step after which an alive simulation diverged (marked in 'bad'). The controller is
-   sampled after step k1 when k1 < kend; at kend the caller samples. */
+/* after step k1 (BatchRun.run's tail of a step): the energy fold at record samples, and for
+   the simulations marked in ev_mask at kend (a friction event next step: the single run's
+   advance() ends there); the controller's sample; the record. Without set_records() only the
+   sample, and only before kend (the caller does the rest at kend). */
+static int finish(Loop *self, long k1, long kend, long n_total, long ctl_every, int ev_at_end)
+{
+    const int ctl = self->sample != Py_None;
+    Ctl *cc = Py_IS_TYPE(self->sample, &CtlType) ? (Ctl *)self->sample : NULL;
+    double *o = self->a[A_O].p, *o5 = self->a[A_O5].p, *u = self->a[A_U].p;
+    if (!self->has_rec) {
+        if (ctl && k1 < kend && k1 % ctl_every == 0 && k1 < n_total)
+            if (cc != NULL ? ctl_update(cc, o, o5, u) : call0(self->sample)) return -1;
+        return 0;
+    }
+    const Py_ssize_t nb = self->nb;
+    const double *alive = self->a[A_ALIVE].p;
+    const int boundary = k1 % self->rec_every == 0 || k1 == n_total;
+    const int ev = ev_at_end && k1 == kend;
+    if (boundary || ev) {
+        double *energy = self->rec[2].p, *acc = self->a[A_ACC].p, *cstart = self->rec[3].p;
+        const double *evm = self->rec[4].p, hh = 0.5 * self->h;
+        for (Py_ssize_t b = 0; b < nb; b++) {
+            if (alive[b] == 0.0 || (!boundary && evm[b] == 0.0)) continue;
+            for (int i = 0; i < 3; i++) energy[3 * b + i] += hh * acc[3 * b + i], acc[3 * b + i] = 0.0;
+            cstart[b] = (double)k1;
+        }
+    }
+    if (ctl && k1 % ctl_every == 0 && k1 < n_total)
+        if (cc != NULL ? ctl_update(cc, o, o5, u) : call0(self->sample)) return -1;
+    if (!boundary) return 0;
+    /* BatchRun._record: t, omega_wheel, omega_rail, creepage, force, load, torque */
+    const Arr *sens = &self->a[A_SENS];
+    const double *x = self->a[A_X].p, *P = self->a[A_PP].p, *E = self->a[A_E].p;
+    const double *t = self->a[A_T].p;
+    double *nrows = self->rec[1].p;
+    for (Py_ssize_t b = 0; b < nb; b++) {
+        if (alive[b] == 0.0) continue;
+        const Py_ssize_t row = (Py_ssize_t)nrows[b];
+        if (row >= self->n_rec) {
+            PyErr_SetString(PyExc_IndexError, "more records than the rows hold");
+            return -1;
+        }
+        double *out = self->rec[0].p + b * self->rec[0].row + row * self->width;
+        const double *sr = sens->p + b * sens->row;
+        out[0] = (double)k1 * self->h;
+        for (int i = 0; i < 4; i++) {
+            const int j = 4 * (int)b + i;
+            const double v = fabs(P[j]);
+            out[1 + i] = o[j];
+            out[6 + i] = x[j] / (v > self->vmin ? v : self->vmin);
+            out[10 + i] = E[j];
+            out[14 + i] = sr[self->sadr[i]];
+            out[18 + i] = t[j];
+        }
+        out[5] = o5[b];
+        nrows[b] = row + 1.0;
+    }
+    if (self->has_tele && cc != NULL) { /* BatchRun._record_tele: the controller's state */
+        const double *src[6] = {cc->a[C_CREEP].p, cc->a[C_ERR].p, cc->a[C_RATE].p,
+                                cc->a[C_TORQUE].p, cc->a[C_TRATE].p, cc->a[C_DRIVER].p};
+        for (Py_ssize_t n = 0; n < cc->n; n++) {
+            const Py_ssize_t b = cc->sims[n];
+            if (alive[b] == 0.0) continue;
+            double *out = self->rec[5].p + b * self->rec[5].row + ((Py_ssize_t)nrows[b] - 1) * 24;
+            for (int f = 0; f < 6; f++)
+                for (int i = 0; i < 4; i++) out[4 * f + i] = src[f][4 * n + i];
+        }
+    }
+    return 0;
+}
+
+/* set_records(rows, n_rows, energy, chunk_start, ev_mask, telemetry or None, rec_every,
+   width, min_rolling_speed): from now on run() folds, samples and records itself */
+static PyObject *loop_set_records(Loop *self, PyObject *args)
+{
+    PyObject *o[6];
+    long width;
+    if (self->has_rec) {
+        PyErr_SetString(PyExc_RuntimeError, "set_records is called once");
+        return NULL;
+    }
+    if (!PyArg_ParseTuple(args, "OOOOOOlld", &o[0], &o[1], &o[2], &o[3], &o[4], &o[5],
+                          &self->rec_every, &width, &self->vmin))
+        return NULL;
+    const char *names[6] = {"rows", "n_rows", "energy", "chunk_start", "ev_mask", "telemetry"};
+    const Py_ssize_t cols[6] = {1, 1, 3, 1, 1, 24};
+    for (int i = 0; i < 6; i++) {
+        if (i == 5 && o[i] == Py_None) continue;
+        if (get_arr(o[i], &self->rec[i], self->nb, cols[i], 1, names[i]) < 0) return NULL;
+    }
+    if (width < 22 || self->rec_every < 1 || self->rec[0].view.ndim != 2 ||
+        self->rec[0].view.shape[1] % width ||
+        (o[5] != Py_None && self->rec[5].view.shape[1] != self->rec[0].view.shape[1] / width * 24)) {
+        PyErr_SetString(PyExc_ValueError, "rows: (B, n_rec * width), telemetry (B, n_rec * 24)");
+        return NULL;
+    }
+    self->width = width;
+    self->n_rec = self->rec[0].view.shape[1] / width;
+    self->has_tele = o[5] != Py_None;
+    self->has_rec = 1;
+    Py_RETURN_NONE;
+}
+
+/* finish(k1, kend, n_total, ctl_every, ev_at_end): finish() after an early return */
+static PyObject *loop_finish(Loop *self, PyObject *args)
+{
+    long k1, kend, n_total, ctl_every;
+    int ev_at_end;
+    if (!PyArg_ParseTuple(args, "llllp", &k1, &kend, &n_total, &ctl_every, &ev_at_end)) return NULL;
+    if (finish(self, k1, kend, n_total, ctl_every, ev_at_end) < 0) return NULL;
+    Py_RETURN_NONE;
+}
+
+/* run(k, kend, n_total, ctl_every[, ev_at_end]) -> k1: steps k .. kend-1 (BatchRun.run's
+   loop body without its friction events, which stay with the caller, as does a diverged
+   simulation's bookkeeping: run returns early, at the step k1 after which an alive simulation
+   diverged (marked in 'bad'), before finish(k1); the caller calls finish() then). */
 static PyObject *loop_run(Loop *self, PyObject *args)
 {
     long k, kend, n_total, ctl_every;
-    if (!PyArg_ParseTuple(args, "llll", &k, &kend, &n_total, &ctl_every)) return NULL;
+    int ev_at_end = 0;
+    if (!PyArg_ParseTuple(args, "llll|p", &k, &kend, &n_total, &ctl_every, &ev_at_end)) return NULL;
     const Py_ssize_t nb = self->nb;
     const double h = self->h;
     const int *wd = self->wd, *mo = self->motors, *sa = self->sadr, kr = self->kr;
@@ -514,8 +637,6 @@ static PyObject *loop_run(Loop *self, PyObject *args)
     double *E = E4(A_E), *H = E4(A_H), *o5 = E4(A_O5), *p5 = E4(A_P5);
     unsigned char *hits = self->hit;
     double *acc = E4(A_ACC), *cache = E4(A_CACHE), *alive = E4(A_ALIVE), *bad = E4(A_BAD);
-    const int ctl = self->sample != Py_None;
-    Ctl *cc = Py_IS_TYPE(self->sample, &CtlType) ? (Ctl *)self->sample : NULL;
     for (; k < kend; k++) {
         /* loads, rolling and slip speeds; the single run's cache test */
         int all_hit = 1;
@@ -637,9 +758,7 @@ static PyObject *loop_run(Loop *self, PyObject *args)
         }
         const long k1 = k + 1;
         if (new_bad) return PyLong_FromLong(k1);
-        if (ctl && k1 < kend && k1 % ctl_every == 0 && k1 < n_total) {
-            if (cc != NULL ? ctl_update(cc, o, o5, u) : call0(self->sample)) return NULL;
-        }
+        if (finish(self, k1, kend, n_total, ctl_every, ev_at_end) < 0) return NULL;
     }
     return PyLong_FromLong(k);
 }
@@ -658,6 +777,9 @@ static PyObject *loop_sample(Loop *self, PyObject *unused)
 
 static PyMethodDef loop_methods[] = {
     {"sample", (PyCFunction)loop_sample, METH_NOARGS, "The native controller's update."},
+    {"set_records", (PyCFunction)loop_set_records, METH_VARARGS,
+     "Record samples and energy folds in the kernel from now on."},
+    {"finish", (PyCFunction)loop_finish, METH_VARARGS, "A step's tail after an early return."},
     {"run", (PyCFunction)loop_run, METH_VARARGS,
      "run(k, kend, n_total, ctl_every) -> k1: steps k..kend-1 of every simulation."},
     {NULL, NULL, 0, NULL},

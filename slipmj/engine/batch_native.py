@@ -16,6 +16,12 @@ from functools import partial
 import mujoco
 import numpy as np
 
+from slipmj.contact import MIN_ROLLING_SPEED
+
+RECORDS_IN_KERNEL = True
+"""Record samples and energy folds in the kernel (set_records) where it has the controller's
+telemetry; False: at chunk ends here (the tests check both)."""
+
 SCALAR_LAW_BELOW = 12
 """Batches of fewer simulations call the law per contact (its scalar call) from the kernel;
 larger ones its vectorised form once per evaluation. Measured in one process (CPU, rig loop,
@@ -83,7 +89,7 @@ def native_loop(run, kern, state, events: dict, alive: np.ndarray, chunk_start) 
     a = arrays
     o, o5, u, t = a["o"], a["o5"], a["u"], a["t"]
     G, p, p5, x, P, Ea, Ha, N = a["G"], a["p"], a["p5"], a["x"], a["P"], a["E"], a["H"], a["N"]
-    mu, q, acc, cache_ok = a["mu"], a["q"], a["acc"], a["cache_ok"]
+    mu, q, cache_ok = a["mu"], a["q"], a["cache_ok"]
     alive_f, bad = a["alive"], a["bad"]
     run.torque, run.law_state = t, [Ea, x, P]
 
@@ -127,39 +133,77 @@ def native_loop(run, kern, state, events: dict, alive: np.ndarray, chunk_start) 
         arrays,
     )
     native_ctl = not callable(sample)
-    h, k = run.h, 0
+    # the records and energy folds in the kernel too, unless a Python controller's telemetry
+    # is recorded here (more than one compiled surface: never in practice)
+    in_kernel = RECORDS_IN_KERNEL and (native_ctl or not ctl)
+    n_rows, chunk = np.zeros(nb), np.zeros(nb)
+    ev_mask = np.zeros(nb)
+    if in_kernel:
+        tele = None if run.tele is None else run.tele.reshape(nb, -1)
+        loop.set_records(
+            run.rows.reshape(nb, -1),
+            n_rows,
+            run.energy,
+            chunk,
+            ev_mask,
+            tele,
+            rec_every,
+            run.rows.shape[2],
+            MIN_ROLLING_SPEED,
+        )
+        n_rows[:] = run.n_rows  # the start's record
+    sample_now = loop.sample if native_ctl else sample
+    k = 0
     while k < n_total:
         for b, axle, f in events.get(k, ()):
             mu[b, axle - 1] = f
             cache_ok[b] = 0.0
-        kend = min(n_total, (k // rec_every + 1) * rec_every)
+        kend = n_total if in_kernel else min(n_total, (k // rec_every + 1) * rec_every)
         ev = [s for s in events if k < s < kend]
         if ev:
             kend = min(ev)
-        k1 = loop.run(k, kend, n_total, ctl_every)
-        boundary = k1 % rec_every == 0 or k1 == n_total
-        ev_next = events.get(k1)
+        ev_next = events.get(kend)
+        ev_mask[:] = 0.0
+        if ev_next:
+            ev_mask[[b for b, _a, _m in ev_next]] = 1.0
+        k1 = loop.run(k, kend, n_total, ctl_every, bool(ev_next))
         if bad.any():
             sims = np.flatnonzero(bad)
-            run._diverge(sims, chunk_start, k1, o, o5)
+            cs = chunk.astype(int) if in_kernel else chunk_start
+            run._diverge(sims, cs, k1, o, o5)
             alive[sims] = False
             alive_f[sims] = 0.0
             bad[:] = 0.0
             if not alive.any():
                 break
-        if boundary or ev_next:
-            # a diverged simulation's totals stop at its last whole chunk, as the single
-            # run's (its advance() raised before adding the chunk)
-            fold = alive.copy()
-            if not boundary:
-                fold &= np.isin(np.arange(nb), [b for b, _a, _m in ev_next])  # type: ignore[union-attr]
-            run.energy[fold] += 0.5 * h * acc[fold]
-            acc[fold] = 0.0
-            chunk_start[fold] = k1
-        if ctl and k1 % ctl_every == 0 and k1 < n_total:
-            loop.sample() if native_ctl else sample()
-        if boundary:
-            run._record(k1, o, o5, sens[:, run.sadr_index], alive)
-            if ctl:
-                run._record_tele(alive)
+            if in_kernel:
+                loop.finish(k1, kend, n_total, ctl_every, bool(ev_next))
+        if not in_kernel:
+            _chunk_end(run, a, k1, events.get(k1), alive, chunk_start, sample_now)
         k = k1
+    if in_kernel:
+        run.n_rows[:] = n_rows.astype(int)
+        chunk_start[:] = chunk.astype(int)
+
+
+def _chunk_end(run, a: dict, k1: int, ev_next, alive, chunk_start, sample) -> None:
+    """What the kernel leaves at a chunk's end without set_records(): as BatchRun.run
+    (``a``: the kernel's arrays)."""
+    c0 = run.configs[0]
+    n_total, rec_every, ctl_every = c0.n_steps, c0.record_every, c0.control_every
+    boundary = k1 % rec_every == 0 or k1 == n_total
+    acc = a["acc"]
+    if boundary or ev_next:
+        # a diverged simulation's totals stop at its last whole chunk, as the single
+        # run's (its advance() raised before adding the chunk)
+        fold = alive.copy()
+        if not boundary:
+            fold &= np.isin(np.arange(run.nb), [b for b, _a, _m in ev_next])
+        run.energy[fold] += 0.5 * run.h * acc[fold]
+        acc[fold] = 0.0
+        chunk_start[fold] = k1
+    if run.ctl and k1 % ctl_every == 0 and k1 < n_total:
+        sample()
+    if boundary:
+        run._record(k1, a["o"], a["o5"], a["sens"][:, run.sadr_index], alive)
+        run._record_tele(alive)
