@@ -1,12 +1,14 @@
 """The rig batch's step loop in C (slipmj/csrc/rigbatch.c, ``_slipmj_rigbatch.Loop``).
 
 :meth:`slipmj.engine.batch_loop.BatchRun.run`'s loop body -- the cache test, the creep solve,
-the prediction and acceptance test, the energy sums, MuJoCo's arrays -- runs in the kernel
-for all B x 4 contacts, between record samples and friction events; what happens there (the
-events, the records, the energy folds, a diverged simulation's bookkeeping) stays here, as
-the Python loop does it. The seams are Python callables the kernel calls: MuJoCo's batch
-step, the creep law's vectorised form, the controller and the rare backward-Euler redo.
-Each simulation's numbers are the Python loop's, bit for bit (tests/test_batch_native.py).
+the prediction and acceptance test, the energy sums, MuJoCo's arrays, the record samples and
+energy folds, the paper's controller (:meth:`VectorSlipController.native`) -- runs in the
+kernel for all B x 4 contacts, one call from a friction event to the next; the events and a
+diverged simulation's bookkeeping stay here, as the Python loop does them. The seams are
+Python callables the kernel calls: MuJoCo's batch step (``mujoco.batch.Batch``), the creep law
+(its vectorised form, or its scalar call per contact in small batches) and the rare
+backward-Euler redo (the plant's own). Each simulation's numbers are the Python loop's, bit
+for bit (tests/test_batch_native.py).
 """
 
 from __future__ import annotations
