@@ -76,7 +76,11 @@ def _native_and_python(configs, monkeypatch, nthread: int = 1):
     return native
 
 
-def test_mechanisms_parameters_and_events(monkeypatch):
+@pytest.mark.parametrize("records_in_kernel", [True, False])
+def test_mechanisms_parameters_and_events(monkeypatch, records_in_kernel):
+    # records and energy folds in the kernel, or at chunk ends in Python (the path for a
+    # controller without its C form)
+    monkeypatch.setattr(batch_native, "RECORDS_IN_KERNEL", records_in_kernel)
     # every mechanism and selection in one batch, per-run friction, load and radius (other
     # compiled models), a step and a ramped friction event; sliding wheels (a saturated law
     # ignores the rolling speed) and re-adhered ones
