@@ -6,7 +6,8 @@ none/vehicle/bogie/axle of paper-case1 (paper-fuzzy), ``--t-end`` s each, on ``-
 (rig or reference). Timed whole, from the spec to results.parquet, with ``--workers`` local
 processes:
 
-- the sweep as shipped (batches: one per worker by default, ``--batch-size N`` to force);
+- the sweep as shipped (batches as slipmj.sweep.run.plan_tasks makes them: one per worker, rig
+  batches of at most RIG_BATCH; ``--batch-size N`` to force);
 - with ``--per-run`` also the same sweep with one run per task (``--batch-size 1``): what a
   process pool alone gives;
 - one by one: :func:`slipmj.run.simulate` of the same configs in this process; with
@@ -100,7 +101,7 @@ def bench(model: str, n_runs: int, t_end: float, workers: int, sample: int, args
             pa, pca = one_by_one(first, native=False)
         sweep, cpu, info = timed_sweep(spec, Path(tmp) / "out", workers, args.batch_size)
         print(
-            f"  sweep, batches ({args.batch_size or 'one per worker'}): {sweep:.1f} s wall, "
+            f"  sweep, batches ({args.batch_size or 'the default plan'}): {sweep:.1f} s wall, "
             f"{cpu:.1f} s CPU, {workers} workers ({info['counts']}); {_load()}"
         )
         per_run = None
@@ -150,7 +151,7 @@ def main() -> None:
     ap.add_argument("--model", choices=("rig", "reference"), default="rig")
     ap.add_argument("--workers", type=int, default=2, help="local worker processes")
     ap.add_argument("--sample", type=int, default=4, help="time every K-th run one by one")
-    ap.add_argument("--batch-size", type=int, default=None, help="default: one per worker")
+    ap.add_argument("--batch-size", type=int, default=None, help="default: plan_tasks' plan")
     ap.add_argument("--per-run", action="store_true", help="also one run per worker task")
     ap.add_argument(
         "--python-single", action="store_true", help="also one by one with SLIPMJ_NATIVE=off"
