@@ -18,7 +18,13 @@ STRICT_FP = ["-O2", "-ffp-contract=off", "-fno-fast-math", "-fno-strict-aliasing
 
 setup(
     ext_modules=[
-        Extension(f"_slipmj_{Path(src).stem}", [src], extra_compile_args=STRICT_FP, optional=True)
+        Extension(
+            f"_slipmj_{Path(src).stem}",
+            [src],
+            depends=sorted(glob("slipmj/csrc/*.h")),  # a header edit rebuilds its kernels
+            extra_compile_args=STRICT_FP,
+            optional=True,
+        )
         for src in sorted(glob("slipmj/csrc/*.c"))
     ]
 )

@@ -194,9 +194,11 @@ def test_simulate_terminated_mid_run_exits_like_ctrl_c(tmp_path, sig, code):
     out = tmp_path / "runs" / "r"
     (tmp_path / "runs").mkdir()
     argv = [sys.executable, "-m", "slipmj", "simulate", "paper-case1", "--model", "reference"]
-    argv += ["--t-end", "200", "--out", str(out), "--quiet"]
+    # 2000 s of simulated time: ~15 s with the C kernels (a 200 s run now ends within the
+    # wait below), longer with the Python loops
+    argv += ["--t-end", "2000", "--out", str(out), "--quiet"]
     proc = subprocess.Popen(argv, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
-    time.sleep(4.0)  # start-up and some of the ~40 s run
+    time.sleep(4.0)  # start-up and some of the run
     assert proc.poll() is None
     proc.send_signal(sig)
     _out, err = proc.communicate(timeout=60)
