@@ -34,6 +34,8 @@ from slipmj.control.signals import Measurements, RigInfo
 from slipmj.control.surface import CompiledSurface, load_surface
 from slipmj.control.traction import _SlipLoop, gain, group_driver, no_extra_gains, split_gains
 
+_AXLES = ((0,), (1,), (2,), (3,))  # the "axle" mechanism's groups
+
 _TELE = (
     "creepage",
     "force_estimate",
@@ -155,6 +157,20 @@ class FuzzyController(_SlipLoop):
         torque_gain, target = self.torque_gain, self.target
         exp, log, inf = math.exp, math.log, math.inf
         g_min, g_max = self.torque_gain_min, self.torque_gain_max
+        t = m.t
+        ln_cut, inv_cut, floor = self._ln_cut, self._inv_cut, self.rescale_floor
+        eta_target, adapt, loop_gain = self.target_elasticity, ts * self.adapt_rate, self.loop_gain
+        radius, a_slow = info.wheel_radius, self._a_slow
+        # obs.slope_elasticity(i, xi_now, 0.002) inlined below (a method call per axle)
+        fresh, lock, elasticity = obs._fresh, obs._lock, obs.elasticity
+        err, rate, alpha, primed = self._err, self._rate, self._alpha, self._primed
+        cmd = list(self.torque)
+        inv_rs = self._inv_rs
+        if self.surface is not self._look_surface:  # a surface set since the reset
+            self._bind_surface()
+        look = self._look
+        own = self.group_torque  # each axle's own loop state [N m]
+        singles = info.groups == _AXLES
         for i in range(4):
             ln_i = ln[i]
             xs = exp(ln_i)
@@ -167,22 +183,22 @@ class FuzzyController(_SlipLoop):
                     ln_i = x
                 if rescale[i] is None:  # the episode's first cut: remember the force
                     rescale[i] = (ln_i, f_slow[i])
-                ln_i -= self._ln_cut
+                ln_i -= ln_cut
                 obs.forget_slope(i)
                 # the slope is unknown until the lock-in has settled again: the cautious gain
                 torque_gain[i] = g_min
-            elif rescale[i] is not None and m.t >= hold[i]:
+            elif rescale[i] is not None and t >= hold[i]:
                 # the cut's hold is over and F_hat has settled at the new adhesion: the peak
                 # creepage scales with the friction (Kalker-SHE exactly, Polach roughly), so
                 # take the target before the cut times the force ratio if that is lower
                 ln0, f0 = rescale[i]
                 rescale[i] = None
                 ratio = f_now / f0 if f0 > 0.0 else 1.0
-                if 0.0 < ratio < self._inv_cut:
+                if 0.0 < ratio < inv_cut:
                     # at most to a quarter: a deeper drop (a leaf film) is short, and the
                     # target must climb back when it ends
-                    if self.rescale_floor > ratio:
-                        ratio = self.rescale_floor
+                    if floor > ratio:
+                        ratio = floor
                     x = ln0 + log(ratio)
                     if x < ln_i:
                         ln_i = x
@@ -190,16 +206,28 @@ class FuzzyController(_SlipLoop):
                 c = creep[i]
                 x = 0.1 * xs
                 xi_now = x if x > c else c
-                eta = obs.slope_elasticity(i, xi_now, 0.002)
+                if fresh[i]:
+                    eta = None  # forgotten since less than slope_memory
+                else:
+                    fs, fc, xs_, xc = lock[i]
+                    mag2 = xs_ * xs_ + xc * xc
+                    if mag2 <= (0.002 * xi_now) ** 2:
+                        eta = None  # the creepage has moved too little to tell
+                    else:
+                        f = f_now  # F_hat floored at 2 N, max(f, 2.0)
+                        eta = (fs * xs_ + fc * xc) / mag2 * xi_now / (2.0 if 2.0 > f else f)
+                        eta = eta if eta < 2.0 else 2.0  # max(-2.0, min(2.0, eta))
+                        eta = eta if eta > -2.0 else -2.0
+                        elasticity[i] = eta
                 if eta is not None:
-                    x = eta - self.target_elasticity
+                    x = eta - eta_target
                     x = x if x < 1.0 else 1.0
                     step = x if x > -1.0 else -1.0
                     if step > 0 and c < 0.7 * xs:
                         step = 0.0  # the wheel has not reached the target yet: wait for it
-                    ln_i += ts * self.adapt_rate * step
-                    slope = (0.0 if 0.0 > eta else eta) * force[i] / xi_now  # dF/dxi [N]
-                    gk = self.loop_gain * xs * info.wheel_radius[i] * slope / ts
+                    ln_i += adapt * step
+                    slope = (0.0 if 0.0 > eta else eta) * f_now / xi_now  # dF/dxi [N]
+                    gk = loop_gain * xs * radius[i] * slope / ts
                     x = gk if gk > g_min else g_min
                     torque_gain[i] = x if x < g_max else g_max
             if lo > ln_i:
@@ -207,39 +235,35 @@ class FuzzyController(_SlipLoop):
             if hi < ln_i:
                 ln_i = hi
             ln[i] = ln_i
-            target[i] = exp(ln_i)
+            tg = target[i] = exp(ln_i)
             if not cut_now[i] and cap[i] == inf:
-                f_slow[i] += self._a_slow * (f_now - f_slow[i])
-        xi = creep
-        err, rate, alpha = self._err, self._rate, self._alpha
-        if self._primed:
-            for i in range(4):
-                e = (xi[i] - target[i]) / target[i]
+                f_slow[i] += a_slow * (f_now - f_slow[i])
+            # the slip error and its filtered rate (axle i's part of what was a loop of its own)
+            e = (creep[i] - tg) / tg
+            if primed:
                 rate[i] += alpha * ((e - err[i]) / ts - rate[i])
-                err[i] = e
-        else:
-            for i in range(4):
-                err[i] = (xi[i] - target[i]) / target[i]
+            err[i] = e
+            if singles:  # one axle per group (its own driver): the group loop's part for i
+                x = own[i] + ts * torque_gain[i] * look[i](e, rate[i] * inv_rs)
+                cmd[i] = own[i] = x if x > 0.0 else 0.0
         self._primed = True
-        cmd = list(self.torque)
-        inv_rs = self._inv_rs
-        if self.surface is not self._look_surface:  # a surface set since the reset
-            self._bind_surface()
-        look = self._look
-        own = self.group_torque  # each axle's own loop state [N m]
+        if singles:
+            return self._finish(m, cmd, wobble)
+        xi = creep
         for group in info.groups:
+            if len(group) == 1:  # its own driver: the general branch below, written short
+                i = group[0]
+                x = own[i] + ts * torque_gain[i] * look[i](err[i], rate[i] * inv_rs)
+                cmd[i] = own[i] = x if x > 0.0 else 0.0
+                continue
             for i in group:
                 u = look[i](err[i], rate[i] * inv_rs)
                 x = own[i] + ts * torque_gain[i] * u
                 own[i] = x if x > 0.0 else 0.0
             # the group's command follows its driving axle, chosen among the axles no cut is
             # holding down (a protected axle must not drag the group, nor be dragged up)
-            if len(group) == 1:  # its own driver, cut or not (what _driver returns)
-                k = group[0]
-            else:
-                free = [i for i in group if cap[i] == inf] or list(group)
-                k = _driver(own, xi, free, info.selection)
-            shared = own[k]
+            free = [i for i in group if cap[i] == inf] or list(group)
+            shared = own[_driver(own, xi, free, info.selection)]
             for i in group:
                 x = own[i]
                 if shared < x:

@@ -145,7 +145,9 @@ class AxleObserver:
             r = radius[i]
             rolling_v = rail_radius[i] * om5  # R omega_5, once (the same product twice before)
             om = omega[i]
-            v = abs(rolling_v)
+            # abs() written as a comparison (a builtin call less): v is only compared or
+            # taken when positive, where both agree, NaN and signed zeros included
+            v = rolling_v if rolling_v > 0.0 else -rolling_v
             vf = v if v > vmin else vmin
             w = r * om - rolling_v
             tq = delivered[i]
@@ -173,7 +175,7 @@ class AxleObserver:
             rolling[i] = vf
             raw_xi = s / vf
             b = bias[i]
-            if abs(tq) < coast and abs(acc) < 1.0 and v > 1.0:
+            if -coast < tq < coast and -1.0 < acc < 1.0 and v > 1.0:  # abs(tq) < coast ...
                 b = bias[i] = b + a_cal * (raw_xi - b)
             xi = creep[i] = raw_xi - b
             tl = t_lp[i] = t_lp[i] + a_f * (tq - t_lp[i])
@@ -300,6 +302,16 @@ class Protection:
             self.limited,
         )
         accel, force = obs.accel, obs.force
+        # sliding()'s test inlined (a method call per axle and sample), its constants here
+        accel_fast, creep = obs.accel_fast, obs.creepage
+        fast = self.cut_fast_acceleration
+        check_fast = fast > 0.0
+        cut_acc = self.cut_slip_acceleration
+        half_acc = 0.5 * cut_acc
+        cut_slip = self.cut_slip
+        keep = 1.0 - self.cut_ratio
+        cut_hold = self.cut_hold
+        release = self.cut_release * m.sample_period
         radius = info.wheel_radius
         depth = self.cut_depth
         w_max = info.max_wheel_speed
@@ -317,7 +329,11 @@ class Protection:
                     level = (1.0 - depth) * radius[i] * (0 if 0 > f else f)
                     if level < cap[i]:
                         cap[i] = level
-            elif self.sliding(obs, i, xi_target[i]):
+            elif (
+                (check_fast and accel_fast[i] > fast)
+                or accel[i] > cut_acc
+                or (accel[i] > half_acc and creep[i] > cut_slip * xi_target[i])
+            ):  # sliding(obs, i, xi_target[i])
                 cuts[i] += 1
                 f = force[i]
                 level = (1.0 - depth) * radius[i] * (0.0 if 0.0 > f else f)
@@ -325,19 +341,20 @@ class Protection:
                 c = cap[i]
                 if level < c:
                     c = level
-                x = out[i] * (1.0 - self.cut_ratio)
+                x = out[i] * keep
                 cap[i] = x if x < c else c
-                hold[i] = t + self.cut_hold
+                hold[i] = t + cut_hold
                 cut_now[i] = True
             elif cap[i] < inf:
-                cap[i] += self.cut_release * m.sample_period
+                cap[i] += release
                 if cap[i] >= out[i]:
                     cap[i] = inf
             x = out[i]
             c = cap[i]
             if c < x:
                 x = c
-            om = abs(omega[i])
+            om = omega[i]
+            om = om if om > 0.0 else -om  # abs(): used only where it is > taper >= 0
             if om > taper:  # taper to zero between 98 % and 100 % of the limit
                 q = (w_max - om) / (0.02 * w_max)
                 x *= q if q > 0.0 else 0.0

@@ -42,6 +42,7 @@ from slipmj.motor import MotorEnvelope
 
 _new_tuple = tuple.__new__  # a NamedTuple made without its Python-level __new__
 _finite = math.isfinite
+_IDEAL = (math.inf,) * 4  # Actuator.available() of an ideal torque source
 
 CONTROLLERS: dict[str, Callable[..., TractionController]] = {
     "fuzzy": FuzzyController,
@@ -136,7 +137,8 @@ class Sampler:
 
     def __call__(self, t: float, state: PlantState) -> list[float]:
         # Per-sample cost (issue 14): the Measurements tuple made without NamedTuple's
-        # keyword __new__, the four-element loops written out.
+        # keyword __new__, the four-element loops written out; an ideal drive's available
+        # torque (always inf) as one tuple made once.
         om_true = state[0]
         w1, w2, w3, w4, om5 = self.encoders.read((*om_true, state[1]))
         info = self.info
@@ -145,6 +147,9 @@ class Sampler:
             om5 = min(r[i] * w / big_r[i] for i, w in enumerate((w1, w2, w3, w4)))
         om = (w1, w2, w3, w4)
         d1, d2, d3, d4 = state[2]
+        actuator = self.actuator
+        ideal = actuator._limit is None and actuator.envelope is actuator._bound
+        available = _IDEAL if ideal else actuator.available(om)
         m = _new_tuple(
             Measurements,
             (
@@ -154,26 +159,33 @@ class Sampler:
                 om5,
                 tuple(self.command),
                 (float(d1), float(d2), float(d3), float(d4)),
-                self.actuator.available(om),
+                available,
                 None,
             ),
         )
         out = self.controller.update(m)
         cmd = list(map(float, out))
-        if len(cmd) != 4 or not (
-            _finite(cmd[0]) and _finite(cmd[1]) and _finite(cmd[2]) and _finite(cmd[3])
-        ):
+        if len(cmd) != 4:
+            raise InputError("controller", "update()", out, "4 finite torques [N m]")
+        c1, c2, c3, c4 = cmd
+        if not (_finite(c1) and _finite(c2) and _finite(c3) and _finite(c4)):
             raise InputError("controller", "update()", out, "4 finite torques [N m]")
         hi = info.torque_max
         lo = -hi
         # max(lo, min(hi, x)) per command, as the builtins compare
-        for i in range(4):
-            x = cmd[i]
-            x = x if x < hi else hi
-            cmd[i] = x if x > lo else lo
+        c1 = c1 if c1 < hi else hi
+        c2 = c2 if c2 < hi else hi
+        c3 = c3 if c3 < hi else hi
+        c4 = c4 if c4 < hi else hi
+        cmd = [
+            c1 if c1 > lo else lo,
+            c2 if c2 > lo else lo,
+            c3 if c3 > lo else lo,
+            c4 if c4 > lo else lo,
+        ]
         self.command = cmd
         self._meas = (w1, w2, w3, w4, om5)
-        return self.actuator.apply(cmd, om_true)
+        return actuator.apply(cmd, om_true)
 
     def telemetry(self) -> tuple[float, ...]:
         own = tuple(float(x) for x in self.controller.telemetry())

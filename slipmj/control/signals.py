@@ -151,6 +151,12 @@ class Encoders:
         self._t = 0.0
         self._edge_t = [0.0] * 5
         self._speed = [float(x) for x in omega]
+        spec = self.spec
+        self._mt = spec.method == "MT"
+        self._res = spec.timer_resolution
+        # _noisy() is the identity without noise: read() calls it only with
+        self._noisy_or_none = self._noisy if spec.noise else None
+        self._no_delay = spec.delay_samples == 0
         self._queue: deque = deque(maxlen=self.spec.delay_samples + 1)
         first = tuple(self._noisy(float(x)) for x in omega)
         for _ in range(self.spec.delay_samples + 1):
@@ -161,14 +167,14 @@ class Encoders:
 
     def read(self, omega: Sequence[float]) -> tuple[float, ...]:
         """Speeds (5) [rad/s] as measured now, from the true speeds ``omega`` (5)."""
-        # Per-sample cost (issue 14): the state lists and constants in locals.
+        # Per-sample cost (issue 14): the state lists and constants in locals (the spec's
+        # fields read once, in reset()).
         ts = self.ts
         step = self._step
         count = self._count
-        mt = self.spec.method == "MT"
-        res = self.spec.timer_resolution
-        # _noisy() is the identity without noise: call it only with
-        noisy = self._noisy if self.spec.noise else None
+        mt = self._mt
+        res = self._res
+        noisy = self._noisy_or_none
         theta, last, counts = self._theta, self._last_true, self._counts
         edge_t, speed = self._edge_t, self._speed
         floor = math.floor
@@ -201,6 +207,8 @@ class Encoders:
                 counts[i] = c
                 edge_t[i] = te
             out.append(speed[i] if noisy is None else noisy(speed[i]))
+        if self._no_delay:  # the queue of one would hand back what it was just given
+            return tuple(out)
         queue = self._queue
         queue.append(tuple(out))
         return queue[0]
@@ -219,9 +227,19 @@ class Actuator:
         tau = self.rise_time / math.log(9.0)
         self._a = 1.0 - math.exp(-sample_period / tau) if tau > 0 else 1.0
         self.output = [0.0] * 4
+        self._bind_envelope()
+
+    def _bind_envelope(self) -> None:
+        # per-sample cost: what available() and apply() decide from the (frozen) envelope
+        env = self.envelope
+        ideal = type(env) is MotorEnvelope and not env.enabled
+        # an ideal source's limit() returns the command itself: apply() skips the call
+        self._limit = None if ideal else env.limit
+        self._bound = env
 
     def reset(self, torque: Sequence[float]) -> None:
         self.output = [float(x) for x in torque]
+        self._bind_envelope()
 
     def available(self, omega_wheel: Sequence[float]) -> tuple[float, float, float, float]:
         """Largest |torque| [N m] the motor can deliver at each speed (inf: ideal source)."""
@@ -234,12 +252,12 @@ class Actuator:
         """The torque [N m] (4) sent to the plant for the next sample period."""
         a = self._a
         out = self.output
-        env = self.envelope
-        # an ideal source's limit() returns the command itself: skip the call
-        limit = None if type(env) is MotorEnvelope and not env.enabled else env.limit
+        if self.envelope is not self._bound:  # an envelope set since the reset
+            self._bind_envelope()
+        limit = self._limit
         for i in range(4):
             x = out[i] + a * (float(command[i]) - out[i])
             # flush to zero: a decaying lag reaches subnormal floats, 100x slower arithmetic
-            x = x if abs(x) > 1e-12 else 0.0
+            x = x if x > 1e-12 or x < -1e-12 else 0.0  # abs(x) > 1e-12
             out[i] = x if limit is None else limit(x, omega_wheel[i])
         return list(out)

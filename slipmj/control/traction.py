@@ -171,6 +171,11 @@ class _SlipLoop:
         own = self.group_torque
         # anti-windup: a loop's integrator never sits above what its axles can get
         for g in self.info.groups:
+            if len(g) == 1:  # the general branch below for one axle
+                i = g[0]
+                if own[i] > lim[i]:
+                    own[i] = lim[i]
+                continue
             top = lim[g[0]]  # max() over the group, written out (the same comparisons)
             for i in g[1:]:
                 if lim[i] > top:
@@ -181,7 +186,7 @@ class _SlipLoop:
         if dither:  # the perturbation rides on top, at least 0.5 N m x its relative size
             for i in range(len(out)):
                 x = out[i]
-                a = abs(x)
+                a = x if x > 0.0 else -x  # abs(x) wherever the max below takes it
                 out[i] = x + dither * (0.5 if 0.5 > a else a)  # max(abs(x), 0.5)
         self.command = out
         return out
