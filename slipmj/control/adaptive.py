@@ -117,6 +117,9 @@ class FuzzyController(_SlipLoop):
         ts = info.sample_period
         self._alpha = 1.0 if self.rate_filter_time <= 0 else ts / (self.rate_filter_time + ts)
         self._ln = [math.log(self.initial_slip_target)] * 4
+        # exp(_ln) as the last update left it (that update's target), so that the next one
+        # need not take the exp again
+        self._exp_ln = [math.exp(x) for x in self._ln]
         self.target = [self.initial_slip_target] * 4
         self._err = [0.0] * 4
         self._rate = [0.0] * 4
@@ -153,7 +156,7 @@ class FuzzyController(_SlipLoop):
         prot = self.protection
         cut_now, cap, hold = prot.cut_now, prot.cap, prot.hold_until
         creep, force = obs.creepage, obs.force
-        ln, rescale, f_slow = self._ln, self._rescale, self._f_slow
+        ln, exp_ln, rescale, f_slow = self._ln, self._exp_ln, self._rescale, self._f_slow
         torque_gain, target = self.torque_gain, self.target
         exp, log, inf = math.exp, math.log, math.inf
         g_min, g_max = self.torque_gain_min, self.torque_gain_max
@@ -173,7 +176,7 @@ class FuzzyController(_SlipLoop):
         singles = info.groups == _AXLES
         for i in range(4):
             ln_i = ln[i]
-            xs = exp(ln_i)
+            xs = exp_ln[i]  # exp(ln_i)
             f_now = force[i]
             if cut_now[i]:
                 # last sample cut this axle: it ran past the peak, so the peak lies below
@@ -235,7 +238,7 @@ class FuzzyController(_SlipLoop):
             if hi < ln_i:
                 ln_i = hi
             ln[i] = ln_i
-            tg = target[i] = exp(ln_i)
+            tg = target[i] = exp_ln[i] = exp(ln_i)
             if not cut_now[i] and cap[i] == inf:
                 f_slow[i] += a_slow * (f_now - f_slow[i])
             # the slip error and its filtered rate (axle i's part of what was a loop of its own)

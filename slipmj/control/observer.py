@@ -166,22 +166,27 @@ class AxleObserver:
             prev_slip = slip[i]
             s = prev_slip + a_s * (w - prev_slip)
             slip[i] = s
-            acc = accel[i] + a_acc * ((s - prev_slip) / ts - accel[i])
+            a0 = accel[i]
+            acc = a0 + a_acc * ((s - prev_slip) / ts - a0)
             accel[i] = acc
             prev_fast = fast[i]
             x = prev_fast + a_fast * (w - prev_fast)
             fast[i] = x
-            accel_fast[i] += a_fast * ((x - prev_fast) / ts - accel_fast[i])
+            a0 = accel_fast[i]
+            accel_fast[i] = a0 + a_fast * ((x - prev_fast) / ts - a0)
             rolling[i] = vf
             raw_xi = s / vf
             b = bias[i]
             if -coast < tq < coast and -1.0 < acc < 1.0 and v > 1.0:  # abs(tq) < coast ...
                 b = bias[i] = b + a_cal * (raw_xi - b)
             xi = creep[i] = raw_xi - b
-            tl = t_lp[i] = t_lp[i] + a_f * (tq - t_lp[i])
-            wl = w_lp[i] = w_lp[i] + a_f * (om - w_lp[i])
+            tl = t_lp[i]
+            tl = t_lp[i] = tl + a_f * (tq - tl)
+            wl = w_lp[i]
+            wl = w_lp[i] = wl + a_f * (om - wl)
             raw = (tl - inertia[i] * (om - wl) / tau_f) / r
-            f = f_raw[i] = f_raw[i] + a_f * (raw - f_raw[i])
+            f = f_raw[i]
+            f = f_raw[i] = f + a_f * (raw - f)
             force[i] = f
             hf = hp_f[i] = a_hp * (hp_f[i] + f - prev_f[i])
             hx = hp_x[i] = a_hp * (hp_x[i] + xi - prev_xi[i])
@@ -190,10 +195,11 @@ class AxleObserver:
             if fresh[i]:
                 fresh[i] -= 1
             lk = lock[i]
-            lk[0] += a_l * (hf * sn - lk[0])
-            lk[1] += a_l * (hf * cs - lk[1])
-            lk[2] += a_l * (hx * sn - lk[2])
-            lk[3] += a_l * (hx * cs - lk[3])
+            l0, l1, l2, l3 = lk  # each item read once (y += a (x - y) as before)
+            lk[0] = l0 + a_l * (hf * sn - l0)
+            lk[1] = l1 + a_l * (hf * cs - l1)
+            lk[2] = l2 + a_l * (hx * sn - l2)
+            lk[3] = l3 + a_l * (hx * cs - l3)
         self.primed = True
         self.phase += 2.0 * math.pi * self.dither_frequency * ts
 

@@ -89,38 +89,46 @@ class PeakSeekingController(_SlipLoop):
     def _restart(self, i: int, t: float) -> None:
         self._t0[i], self._n[i], self._sum_t[i], self._sum_x[i] = t, 0, 0.0, 0.0
 
-    def _window(self, i: int, m: Measurements) -> tuple[float, float] | None:
-        """Accumulate axle i's window; at the period's end, (mean F [N], mean xi [1])."""
+    def _search(self, m: Measurements) -> None:
+        """One sample of each axle's P&O on its own torque ``group_torque[i]``."""
+        # Per-sample cost (issue 14): the window's accumulation (most samples' only work)
+        # inlined with its lists and constants in locals; a window's end goes to _step()
+        prot = self.protection
+        cut_now, cap, inf = prot.cut_now, prot.cap, math.inf
+        t, ts = m.t, m.sample_period
+        settle = self.settle_time - 1e-12
+        end = self.period - 0.5 * ts
+        t0, count, sum_t, sum_x, om0 = self._t0, self._n, self._sum_t, self._sum_x, self._om0
         obs = self.obs
-        age = m.t - self._t0[i]
-        if age < self.settle_time - 1e-12:
-            return None
-        if self._n[i] == 0:
-            self._om0[i] = obs.omega_filtered[i]
-        self._sum_t[i] += m.torque_delivered[i]
-        self._sum_x[i] += obs.creepage[i]
-        self._n[i] += 1
-        if age < self.period - 0.5 * m.sample_period:
-            return None
-        n = self._n[i]
-        span = n * m.sample_period
-        j, r = self.info.wheel_inertia[i], self.info.wheel_radius[i]
-        force = (self._sum_t[i] / n - j * (obs.omega_filtered[i] - self._om0[i]) / span) / r
-        return force, self._sum_x[i] / n
+        w_lp, creep, delivered = obs.omega_filtered, obs.creepage, m.torque_delivered
+        for i in range(4):
+            if cut_now[i] or cap[i] < inf:
+                # a cut holds the torque down: restart from there, smallest step, climbing
+                own = self.group_torque
+                own[i] = min(own[i], prot.limited[i])
+                self._prev[i] = None
+                self._restart(i, t)
+                continue
+            # accumulate axle i's window; at the period's end, (mean F [N], mean xi [1])
+            age = t - t0[i]
+            if age < settle:
+                continue
+            if count[i] == 0:
+                om0[i] = w_lp[i]
+            sum_t[i] += delivered[i]
+            sum_x[i] += creep[i]
+            count[i] += 1
+            if age < end:
+                continue
+            n = count[i]
+            span = n * ts
+            j, r = self.info.wheel_inertia[i], self.info.wheel_radius[i]
+            force = (sum_t[i] / n - j * (w_lp[i] - om0[i]) / span) / r
+            self._step(i, m, force, sum_x[i] / n)
 
-    def _search(self, i: int, m: Measurements) -> None:
-        """One sample of axle i's P&O on its own torque ``group_torque[i]``."""
+    def _step(self, i: int, m: Measurements, force: float, xi: float) -> None:
+        """Axle i's P&O step at its window's end: mean creep force [N] and creepage [1]."""
         own = self.group_torque
-        if self.protection.cut_now[i] or self.protection.cap[i] < math.inf:
-            # a cut holds the torque down: restart from there, smallest step, climbing
-            own[i] = min(own[i], self.protection.limited[i])
-            self._prev[i] = None
-            self._restart(i, m.t)
-            return
-        obs = self._window(i, m)
-        if obs is None:
-            return
-        force, xi = obs
         self.target[i] = xi
         prev = self._prev[i]
         if prev is None or min(prev[0], prev[1], force, xi) <= 0.0:
@@ -148,8 +156,7 @@ class PeakSeekingController(_SlipLoop):
 
     def update(self, m: Measurements) -> Sequence[float]:
         self.obs.update(m)
-        for i in range(4):
-            self._search(i, m)
+        self._search(m)
         own = self.group_torque
         cmd = list(self.torque)
         xi = self.obs.creepage

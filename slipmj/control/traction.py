@@ -225,11 +225,13 @@ class PiController(_SlipLoop):
         cmd = [0.0] * 4
         info = self.info
         own, prev_e = self.group_torque, self._prev_e
+        # per-sample cost (issue 14): the gains in locals
+        target, kp, ki_ts = self.slip_target, self.kp, self.ki * ts
         for g in info.groups:
             k = group_driver(xi, g, info.selection) if len(g) > 1 else g[0]
-            e = self.slip_target - xi[k]
+            e = target - xi[k]
             # incremental (velocity) form: no separate integrator to wind up
-            d = self.kp * (e - prev_e[g[0]]) + self.ki * ts * e
+            d = kp * (e - prev_e[g[0]]) + ki_ts * e
             prev_e[g[0]] = e
             for i in g:
                 x = own[i] + d
