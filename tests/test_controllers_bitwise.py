@@ -250,6 +250,64 @@ def unit_fingerprint(case: str) -> dict[str, str]:
     return {"commands": _digest(commands), "telemetry": _digest(telemetry)}
 
 
+# The sensors and the actuator on their own, in the settings no run case reaches: the M speed
+# method (not a scenario gain), an ideal sensor with noise, a long delay, a coarse timer, a
+# rated envelope behind the actuator and one set after its reset. Added after the first
+# fingerprints: written from the same old code (``--add``), not from the code under test.
+SENSOR_CASES: dict[str, dict] = {
+    "sensors:M": {"method": "M"},
+    "sensors:M-noise-delay": {"method": "M", "noise": 0.3, "delay_samples": 2, "seed": 3},
+    "sensors:ideal-noise": {"pulses_per_rev": 0, "noise": 0.1, "seed": 1},
+    "sensors:MT-delay3-coarse-timer": {"delay_samples": 3, "timer_resolution": 1e-4},
+    "sensors:MT-rated-envelope-late": {"pulses_per_rev": 512, "envelope": "late"},
+}
+
+
+def sensor_fingerprint(case: str) -> dict[str, str]:
+    """SHA-256 of the encoders' readings and the actuator's outputs over pseudo-random speeds
+    and commands (speeds through zero and negative, commands past the envelope)."""
+    import random
+
+    signals = importlib.import_module("slipmj.control.signals")
+    from slipmj.motor import MotorEnvelope
+
+    options = dict(SENSOR_CASES[case])
+    late = options.pop("envelope", None) == "late"
+    ts = 1e-3
+    enc = signals.Encoders(signals.EncoderSpec(**options), ts)
+    ideal = MotorEnvelope(False, 0.0, 0.0, 0.0)
+    rated = MotorEnvelope(True, 8.0, 400.0, 90.0)
+    act = signals.Actuator(ideal if late else rated, ts, 0.005)
+    rng = random.Random(22)
+    omega = [40.0, 41.0, -3.0, 0.0, 8.0]
+    enc.reset(omega)
+    act.reset([1.0, 2.0, 3.0, 4.0])
+    readings, torques, available = [], [], []
+    for n in range(3000):
+        if late and n == 1000:
+            act.envelope = rated
+        omega = [w + rng.gauss(0.0, 0.8) for w in omega]
+        if n % 700 == 0:
+            omega[n % 5] = -omega[n % 5]
+        readings.append(enc.read(omega))
+        cmd = [rng.uniform(-12.0, 12.0) for _ in range(4)]
+        torques.append(act.apply(cmd, omega[:4]))
+        available.append(act.available(omega[:4]))
+    return {
+        "readings": _digest(readings),
+        "torques": _digest(torques),
+        "available": _digest(available),
+    }
+
+
+@pytest.mark.parametrize("case", sorted(SENSOR_CASES))
+def test_sensors_and_actuator_bit_identical(case):
+    expected = _expected()[case]
+    got = sensor_fingerprint(case)
+    differ = [k for k in sorted(expected) if got[k] != expected[k]]
+    assert not differ, f"{case}: these arrays differ from the old sensors': {differ}"
+
+
 @pytest.mark.parametrize("case", sorted(UNIT_CASES))
 def test_slip_controller_update_bit_identical(case):
     expected = _expected()[case]
@@ -356,12 +414,31 @@ def _write(old: str) -> None:
         with using(modules):
             table = {case: fingerprint(case, Path(folder)) for case in sorted(CASES)}
             table.update({case: unit_fingerprint(case) for case in sorted(UNIT_CASES)})
+            table.update({case: sensor_fingerprint(case) for case in sorted(SENSOR_CASES)})
     DATA.parent.mkdir(exist_ok=True)
     DATA.write_text(json.dumps(table, indent=1, sort_keys=True) + "\n")
     print(f"wrote {DATA} ({len(table)} cases, from the controllers at {old})")
 
 
+def _add(old: str) -> None:
+    """Add the cases the file lacks (SENSOR_CASES), from the code at git ``old``; the cases
+    it has stay as they were written."""
+    import tempfile
+
+    sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "benchmarks"))
+    from bench_controller import _old_package, using
+
+    table = _expected()
+    with tempfile.TemporaryDirectory() as folder:
+        modules = _old_package(old, Path(folder))
+        with using(modules):
+            new = {c: sensor_fingerprint(c) for c in sorted(SENSOR_CASES) if c not in table}
+    table.update(new)
+    DATA.write_text(json.dumps(table, indent=1, sort_keys=True) + "\n")
+    print(f"added {sorted(new)} to {DATA}, from the code at {old}")
+
+
 if __name__ == "__main__":
-    if len(sys.argv) != 3 or sys.argv[1] != "--write":
-        sys.exit("usage: python tests/test_controllers_bitwise.py --write GIT_REF (4e69fb5)")
-    _write(sys.argv[2])
+    if len(sys.argv) != 3 or sys.argv[1] not in ("--write", "--add"):
+        sys.exit("usage: python tests/test_controllers_bitwise.py --write|--add GIT_REF (4e69fb5)")
+    (_write if sys.argv[1] == "--write" else _add)(sys.argv[2])

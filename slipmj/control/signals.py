@@ -180,30 +180,32 @@ class Encoders:
         floor = math.floor
         t0 = self._t
         self._t += ts
+        half_ts = 0.5 * ts  # 0.5 * ts * x evaluates (0.5 * ts) * x
         out = []
         for i in range(5):
             w = float(omega[i])
             th0 = theta[i]
-            th1 = th0 + 0.5 * ts * (w + last[i])
+            th1 = th0 + half_ts * (w + last[i])
             theta[i] = th1
             last[i] = w
             if not count:
                 out.append(w if noisy is None else noisy(w))
                 continue
             c = floor(th1 / step)
+            k0 = counts[i]
             if not mt:
-                x = (c - counts[i]) * step / ts
+                x = (c - k0) * step / ts
                 out.append(x if noisy is None else noisy(x))
                 counts[i] = c
                 continue
-            if c != counts[i] and th1 != th0:
+            if c != k0 and th1 != th0:
                 # the time the last edge was crossed (linear within the sample), latched
                 edge = c * step if th1 > th0 else (c + 1) * step
                 te = t0 + ts * (edge - th0) / (th1 - th0)
                 te = round(te / res) * res
                 dt = te - edge_t[i]
                 if dt > 0:
-                    speed[i] = (c - counts[i]) * step / dt
+                    speed[i] = (c - k0) * step / dt
                 counts[i] = c
                 edge_t[i] = te
             out.append(speed[i] if noisy is None else noisy(speed[i]))
