@@ -116,11 +116,15 @@ class MirroredBrake:
         self._om5 = None
         self._acc = 0.0
         self._a = 1.0 - math.exp(-info.sample_period / RAIL_ACCEL_FILTER)
+        # per axle, k = R / r: 2 k (omega' = 2 k omega_5 - omega) and 2 J k (T' = -T + 2 J k
+        # alpha_5), each product taken once, in the order update() used to take it per sample
+        ks = [info.rail_radius[i] / info.wheel_radius[i] for i in range(4)]
+        self._two_k = tuple(2.0 * k for k in ks)
+        self._two_jk = tuple(2.0 * info.wheel_inertia[i] * ks[i] for i in range(4))
         start = [float(x) for x in torque]
         self.inner.reset(info, start if self.aware else [-x for x in start])
 
     def update(self, m: Measurements) -> Sequence[float]:
-        info = self.info
         d = self.demand(m.t, m.omega_rail)
         self._d = d
         om5 = m.omega_rail
@@ -135,25 +139,36 @@ class MirroredBrake:
             return _no_reverse([min(0.0, max(d, float(x))) for x in out], m.omega_wheel)
         mag = -d
         acc = self._acc
-        om, tq, cmd, avail = [], [], [], []
         omega, delivered, command, available = (
             m.omega_wheel,
             m.torque_delivered,
             m.torque_command,
             m.torque_available,
         )
-        for i in range(4):
-            k = info.rail_radius[i] / info.wheel_radius[i]
-            om.append(2.0 * k * om5 - omega[i])
-            tq.append(-delivered[i] + 2.0 * info.wheel_inertia[i] * k * acc)
-            cmd.append(-command[i])
-            a = available[i]
-            avail.append(mag if mag < a else a)  # min(a, mag), as the builtin compares
-        # m._replace(...) without namedtuple's Python-level _replace (per-sample cost)
-        mirrored = _new_tuple(
-            Measurements,
-            (m[0], m[1], tuple(om), m[3], tuple(cmd), tuple(tq), tuple(avail), (mag,) * 4),
+        # per-sample cost (issue 14): the four axles written out, no lists
+        k2, jk2 = self._two_k, self._two_jk
+        om = (
+            k2[0] * om5 - omega[0],
+            k2[1] * om5 - omega[1],
+            k2[2] * om5 - omega[2],
+            k2[3] * om5 - omega[3],
         )
+        tq = (
+            -delivered[0] + jk2[0] * acc,
+            -delivered[1] + jk2[1] * acc,
+            -delivered[2] + jk2[2] * acc,
+            -delivered[3] + jk2[3] * acc,
+        )
+        cmd = (-command[0], -command[1], -command[2], -command[3])
+        a1, a2, a3, a4 = available  # min(a, mag) each, as the builtin compares
+        avail = (
+            mag if mag < a1 else a1,
+            mag if mag < a2 else a2,
+            mag if mag < a3 else a3,
+            mag if mag < a4 else a4,
+        )
+        # m._replace(...) without namedtuple's Python-level _replace (per-sample cost)
+        mirrored = _new_tuple(Measurements, (m[0], m[1], om, m[3], cmd, tq, avail, (mag,) * 4))
         out = []
         for x in self.inner.update(mirrored):
             x = float(x)
