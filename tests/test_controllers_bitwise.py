@@ -388,6 +388,40 @@ def test_schedule_piece_is_interp_clamped_on_its_piece():
                 assert p0 + (x - s0) / span * dp == interp_clamped(x, speeds, values), x
 
 
+def test_group_driver_written_out_picks_as_the_builtins():
+    # adaptive._driver's max/min over (own[i], -i) and free_axles() are written out: against
+    # the expressions they replace, over ties (equal values, one shared object), NaN, both
+    # selections, 2-4 axles in any order and caps that hold some axles down
+    import math
+    import random
+
+    from slipmj.control.adaptive import _driver, free_axles
+    from slipmj.control.traction import group_driver
+
+    def old_driver(own, xi, axles, selection):
+        if len(axles) == 1:
+            return axles[0]
+        hi, lo = max(own[i] for i in axles), min(own[i] for i in axles)
+        if hi - lo <= 0.01 * max(abs(hi), 1e-9):
+            return group_driver(xi, axles, selection)
+        pick = max if selection == "least-slip" else min
+        return pick(axles, key=lambda i: (own[i], -i))
+
+    rng = random.Random(3)
+    shared = 2.5
+    for _ in range(20000):
+        pool = (0.0, 1.0, 2.0, shared, 3.0, math.nan, rng.uniform(0.0, 4.0))
+        own = [rng.choice(pool) for _ in range(4)]
+        xi = [rng.choice((1e-3, 2e-3, rng.uniform(0.0, 3e-3))) for _ in range(4)]
+        cap = [rng.choice((math.inf, math.inf, 1.0, math.nan)) for _ in range(4)]
+        group = tuple(rng.sample(range(4), rng.randint(1, 4)))
+        free = [i for i in group if cap[i] == math.inf] or list(group)
+        assert list(free_axles(group, cap)) == free
+        for selection in ("least-slip", "largest-slip"):
+            want = old_driver(own, xi, free, selection)
+            assert _driver(own, xi, free, selection) == want, (own, free, selection)
+
+
 def _expected() -> dict[str, dict[str, str]]:
     return json.loads(DATA.read_text())
 

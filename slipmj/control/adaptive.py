@@ -49,7 +49,7 @@ _TELE = (
 )
 
 
-def _driver(own: list[float], xi: Sequence[float], axles: list[int], selection: str) -> int:
+def _driver(own: list[float], xi: Sequence[float], axles: Sequence[int], selection: str) -> int:
     """The group's driving axle: "least-slip" the axle whose own loop carries the most
     torque (the most adhesion), "largest-slip" the least; equal torques (within 1 %, as at
     the start) fall back to the creepage rule of the paper (ties: lower axle number)."""
@@ -66,8 +66,30 @@ def _driver(own: list[float], xi: Sequence[float], axles: list[int], selection: 
     a = abs(hi)
     if hi - lo <= 0.01 * (1e-9 if 1e-9 > a else a):
         return group_driver(xi, axles, selection)
-    pick = max if selection == "least-slip" else min
-    return pick(axles, key=lambda i: (own[i], -i))
+    # (max if least-slip else min)(axles, key=lambda i: (own[i], -i)), written out: the
+    # builtin keeps the first best and compares key tuples, whose first items count as equal
+    # when they are one object or ==, then -i > -best (max) or -i < -best (min)
+    least = selection == "least-slip"
+    best = axles[0]
+    top = own[best]
+    for i in axles[1:]:
+        x = own[i]
+        if x is top or x == top:
+            if (i < best) if least else (i > best):
+                best, top = i, x
+        elif (x > top) if least else (x < top):
+            best, top = i, x
+    return best
+
+
+def free_axles(group: Sequence[int], cap: Sequence[float]) -> Sequence[int]:
+    """The axles of ``group`` no cut holds down (cap inf), or the whole group if none is:
+    ``[i for i in group if cap[i] == inf] or list(group)``, without a list when all are."""
+    inf = math.inf
+    for i in group:
+        if not cap[i] == inf:
+            return [i for i in group if cap[i] == inf] or list(group)
+    return group
 
 
 class FuzzyController(_SlipLoop):
@@ -78,6 +100,7 @@ class FuzzyController(_SlipLoop):
     rate_filter_time [s]; and the observer's and protection's keys
     (:data:`~slipmj.control.traction.OBSERVER_GAINS`, ``PROTECTION_GAINS``)."""
 
+    uses_slope = True  # the slip target follows the observer's slope
     telemetry_names = tuple(f"{q}_{i}" for q in _TELE for i in range(1, 5))
     telemetry_units = {
         **_SlipLoop.telemetry_units,
@@ -265,8 +288,7 @@ class FuzzyController(_SlipLoop):
                 own[i] = x if x > 0.0 else 0.0
             # the group's command follows its driving axle, chosen among the axles no cut is
             # holding down (a protected axle must not drag the group, nor be dragged up)
-            free = [i for i in group if cap[i] == inf] or list(group)
-            shared = own[_driver(own, xi, free, info.selection)]
+            shared = own[_driver(own, xi, free_axles(group, cap), info.selection)]
             for i in group:
                 x = own[i]
                 if shared < x:

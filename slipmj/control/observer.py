@@ -63,8 +63,12 @@ class AxleObserver:
         dither_frequency: float = 3.0,
         coast_torque: float = 0.3,
         calibration_time: float = 0.3,
+        track_slope: bool = True,
     ) -> None:
         ts = info.sample_period
+        # the lock-in (a quarter of the per-sample work) only for a controller that asks
+        # for the slope; without it slope_elasticity() can never tell (None)
+        self.track_slope = bool(track_slope)
         self.info = info
         self.ts = ts
         self._a_slip = _lowpass(ts, slip_filter_time)
@@ -140,6 +144,7 @@ class AxleObserver:
         t_lp, w_lp, f_raw = self._t_lp, self._w_lp, self._f_raw
         hp_f, hp_x, prev_xi, prev_f = self._hp_f, self._hp_x, self._prev_xi, self._prev_f
         rolling, fresh, lock = self.rolling_speed, self._fresh, self._lock
+        track = self.track_slope
         vmin, coast, a_cal, tau_f = self.vmin, self.coast_torque, self._a_cal, self._tau_f
         for i in range(4):
             r = radius[i]
@@ -188,6 +193,8 @@ class AxleObserver:
             f = f_raw[i]
             f = f_raw[i] = f + a_f * (raw - f)
             force[i] = f
+            if not track:
+                continue
             hf = hp_f[i] = a_hp * (hp_f[i] + f - prev_f[i])
             hx = hp_x[i] = a_hp * (hp_x[i] + xi - prev_xi[i])
             prev_xi[i] = xi
@@ -211,7 +218,7 @@ class AxleObserver:
     def slope_elasticity(self, i: int, xi_ref: float, min_excitation: float) -> float | None:
         """eta = (dF/dxi) xi_ref / F_hat on axle i, or None while the creepage has moved too
         little (RMS increment sum below ``min_excitation`` x xi_ref) to tell."""
-        if self._fresh[i]:
+        if self._fresh[i] or not self.track_slope:
             return None  # forgotten since less than slope_memory: still the transient's
         fs, fc, xs, xc = self._lock[i]
         mag2 = xs * xs + xc * xc

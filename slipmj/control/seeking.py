@@ -40,7 +40,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 
-from slipmj.control.adaptive import _driver
+from slipmj.control.adaptive import _driver, free_axles
 from slipmj.control.signals import Measurements, RigInfo
 from slipmj.control.traction import _SlipLoop, gain, no_extra_gains, split_gains
 from slipmj.errors import InputError
@@ -165,8 +165,7 @@ class PeakSeekingController(_SlipLoop):
             if len(group) == 1:  # its own driver, cut or not (what _driver returns)
                 k = group[0]
             else:
-                free = [i for i in group if cap[i] == math.inf] or list(group)
-                k = _driver(own, xi, free, self.info.selection)
+                k = _driver(own, xi, free_axles(group, cap), self.info.selection)
             top = own[k]
             for i in group:
                 x = own[i]

@@ -153,12 +153,16 @@ class _SlipLoop:
         "command": "N·m",
     }
 
+    #: whether the controller reads the observer's slope (slope_elasticity): the lock-in
+    #: runs only then (its per-sample cost); a subclass that reads it sets True
+    uses_slope = False
+
     def __init__(self, obs: dict, prot: dict) -> None:
         self._obs_kw, self._prot_kw = obs, prot
 
     def reset(self, info: RigInfo, torque: Sequence[float]) -> None:
         self.info = info
-        self.obs = AxleObserver(info, **self._obs_kw)
+        self.obs = AxleObserver(info, track_slope=self.uses_slope, **self._obs_kw)
         self.protection = Protection(info, **self._prot_kw)
         self.torque = [float(x) for x in torque]
         self.group_torque = [float(x) for x in torque]
