@@ -216,3 +216,37 @@ def test_peak_seeking_finds_the_peak_at_constant_friction():
     # and it does not run past it: slip velocity stays within the peak's (0.35 m/s)
     slip = np.abs(s["omega_wheel"][k] * ax.wheel_radius - s["omega_rail"][k, None] * ax.rail_radius)
     assert slip.max() <= 0.5
+
+
+def test_observer_without_the_lock_in_gives_the_same_estimates():
+    # pi and peak-seeking never read the slope, so their observer skips the lock-in
+    # (track_slope=False); every other estimate must be what the full observer gives, and
+    # the slope can then never be told (None)
+    import random
+
+    from slipmj.control.adaptive import FuzzyController
+    from slipmj.control.observer import AxleObserver
+    from slipmj.control.sampler import rig_info
+    from slipmj.control.seeking import PeakSeekingController
+    from slipmj.control.signals import Measurements
+    from slipmj.control.traction import PiController
+    from slipmj.params import load_parameter_set
+
+    assert not PiController.uses_slope and not PeakSeekingController.uses_slope
+    assert FuzzyController.uses_slope
+    info = rig_info(load_parameter_set("molatefi2020"), "axle", "least-slip", 1000.0, 10.0)
+    full, lean = AxleObserver(info), AxleObserver(info, track_slope=False)
+    rng = random.Random(8)
+    om5 = 12.0
+    for n in range(3000):
+        om5 += rng.gauss(0.0, 0.01)
+        wheels = tuple(5.0 * om5 * (1.0 + rng.gauss(2e-3, 1e-3)) for _ in range(4))
+        tq = tuple(rng.uniform(0.0, 3.0) for _ in range(4))
+        m = Measurements(n * TS, TS, wheels, om5, tq, tq, (math.inf,) * 4)
+        full.update(m)
+        lean.update(m)
+        for name in ("slip", "creepage", "force", "accel", "accel_fast", "bias", "omega_filtered"):
+            assert getattr(full, name) == getattr(lean, name), name
+        assert full.phase == lean.phase
+    assert full.slope_elasticity(0, 1e-3, 0.0) is not None
+    assert lean.slope_elasticity(0, 1e-3, 0.0) is None
