@@ -31,3 +31,18 @@ def test_units_by_name_then_by_quantity_else_none():
         telemetry_names = ("x_1",)
 
     assert telemetry_units(Silent()) == {"x_1": ""}
+
+
+def test_batched_runs_carry_the_same_units_as_single_runs():
+    from slipmj.engine.batch import simulate_batch
+    from slipmj.reference.batch import simulate_reference_batch
+    from slipmj.run import resolve_run, simulate
+
+    for model, batch in (("rig", simulate_batch), ("reference", simulate_reference_batch)):
+        cfgs = [
+            resolve_run("paper-case1", model=model, t_end=0.02, control=m)
+            for m in ("axle", "bogie", "vehicle", "axle")
+        ]
+        single = simulate(cfgs[0])
+        for r in batch(cfgs):
+            assert r.series.units == single.series.units

@@ -104,6 +104,7 @@ class VectorSlipController:
             if c.surface is not first.surface and c.groups:
                 raise ValueError("batch controllers must share one compiled surface")
         self.telemetry_names = first.telemetry_names
+        self.telemetry_units = getattr(first, "telemetry_units", {})
         with_surface = next((c for c in controllers if c.groups), None)
         self.surface = VectorSurface(with_surface.surface) if with_surface else None
         consts = [c.sample_constants() for c in controllers]
