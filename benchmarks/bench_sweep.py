@@ -11,8 +11,9 @@ processes:
 - with ``--per-run`` also the same sweep with one run per task (``--batch-size 1``): what a
   process pool alone gives;
 - one by one: :func:`slipmj.run.simulate` of the same configs in this process; with
-  ``--sample K`` only every K-th run is timed (half before, half after the sweeps, so both
-  see the same machine load) and the total is extrapolated -- the script says so.
+  ``--sample K`` only every K-th run is timed, the mechanisms in turn (half before, half
+  after the sweeps, so both see the same machine load), and the total is extrapolated --
+  the script says so.
 
 The one-by-one runs take the single run's C kernel (slipmj/csrc/rig.c) when it is built, as
 ``simulate`` does; ``--python-single`` also times them with ``SLIPMJ_NATIVE=off`` (the Python
@@ -95,7 +96,11 @@ def bench(model: str, n_runs: int, t_end: float, workers: int, sample: int, args
         runs = run_specs(load_spec(spec))
         n = len(runs)
         print(f"\n{n} {model} runs of {t_end:g} s (paper-case1, {k} mu x {len(MODES)} mechanisms)")
-        first, second = runs[::sample][::2], runs[::sample][1::2]
+        # every K-th run, shifted by one each time so that the mechanisms (the grid's inner
+        # key, period 4) come in turn: runs[::K] alone would time only one or two of them
+        picked = sorted({min(n - 1, j * sample + j % len(MODES)) for j in range(-(-n // sample))})
+        timed_runs = [runs[i] for i in picked]
+        first, second = timed_runs[::2], timed_runs[1::2]
         a, ca = one_by_one(first)
         if args.python_single:
             pa, pca = one_by_one(first, native=False)
