@@ -124,7 +124,9 @@ class AxleObserver:
         ts = self.ts
         a_s, a_f, a_acc = self._a_slip, self._a_f, self._a_acc
         a_l, a_hp = self._a_lock, self._a_hp
-        sn, cs = math.sin(self.phase), math.cos(self.phase)
+        track = self.track_slope
+        # the perturbation's phase, for the lock-in only
+        sn, cs = (math.sin(self.phase), math.cos(self.phase)) if track else (0.0, 0.0)
         rail = self._rail
         primed = self.primed
         if not primed:
@@ -144,7 +146,6 @@ class AxleObserver:
         t_lp, w_lp, f_raw = self._t_lp, self._w_lp, self._f_raw
         hp_f, hp_x, prev_xi, prev_f = self._hp_f, self._hp_x, self._prev_xi, self._prev_f
         rolling, fresh, lock = self.rolling_speed, self._fresh, self._lock
-        track = self.track_slope
         vmin, coast, a_cal, tau_f = self.vmin, self.coast_torque, self._a_cal, self._tau_f
         for i in range(4):
             r = radius[i]
