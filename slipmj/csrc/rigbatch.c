@@ -490,6 +490,42 @@ static int ctl_update(Ctl *c, const double *o, const double *o5, double *u)
     return 0;
 }
 
+/* Controller.update(o (B, 4), o5 (B,), u (B, 4)): one control sample of the controllers'
+   simulations from the speeds o, o5, their commands into u's rows (the reference batch's
+   sample, slipmj/reference/batch_native.py; the rig batch's loop calls ctl_update itself) */
+static PyObject *ctl_py_update(Ctl *self, PyObject *args)
+{
+    PyObject *oo, *oo5, *ou, *ret = NULL;
+    if (!PyArg_ParseTuple(args, "OOO", &oo, &oo5, &ou)) return NULL;
+    const Py_ssize_t rows = first_dim(oo);
+    if (rows < 0) return NULL;
+    for (Py_ssize_t n = 0; n < self->n; n++)
+        if (self->sims[n] >= rows) {
+            PyErr_SetString(PyExc_ValueError, "Controller.update: a simulation past the arrays");
+            return NULL;
+        }
+    Arr ao = {0}, ao5 = {0}, au = {0};
+    if (get_arr(oo, &ao, rows, 4, 0, "o") < 0 || get_arr(oo5, &ao5, rows, 1, 0, "o5") < 0 ||
+        get_arr(ou, &au, rows, 4, 1, "u") < 0)
+        goto done;
+    if (ao.row != 4 || au.row != 4) { /* ctl_update indexes 4 b + i */
+        PyErr_SetString(PyExc_ValueError, "Controller.update: o and u C-contiguous (B, 4)");
+        goto done;
+    }
+    if (ctl_update(self, ao.p, ao5.p, au.p) == 0) ret = Py_NewRef(Py_None);
+done:
+    if (ao.held) PyBuffer_Release(&ao.view);
+    if (ao5.held) PyBuffer_Release(&ao5.view);
+    if (au.held) PyBuffer_Release(&au.view);
+    return ret;
+}
+
+static PyMethodDef ctl_methods[] = {
+    {"update", (PyCFunction)ctl_py_update, METH_VARARGS,
+     "update(o, o5, u): one control sample, commands into u (see VectorSlipController)."},
+    {NULL, NULL, 0, NULL},
+};
+
 static PyTypeObject CtlType = {
     PyVarObject_HEAD_INIT(NULL, 0).tp_name = "_slipmj_rigbatch.Controller",
     .tp_basicsize = sizeof(Ctl),
@@ -498,6 +534,7 @@ static PyTypeObject CtlType = {
     .tp_new = PyType_GenericNew,
     .tp_init = (initproc)ctl_init,
     .tp_dealloc = (destructor)ctl_dealloc,
+    .tp_methods = ctl_methods,
 };
 
 #define E4(name) (self->a[name].p)

@@ -4,11 +4,14 @@
 runs, the same doubles as the numpy loop (which stays, for ``SLIPMJ_NATIVE=off`` and as the
 oracle).
 
-What stays Python: the creep law (its vectorised form, twice per step), the controller (the
-vectorised paper-fuzzy, every control sample), the half steps of a run whose step crossed
-the adhesion peak (its own plant, :meth:`ReferenceBatch._halve`), friction events, records
-and divergence reports. The kernel works in place on the arrays made here; it returns at
-each record boundary and event step and when a live run stops being finite.
+What stays Python: the creep law (its vectorised form, twice per step), the half steps of a
+run whose step crossed the adhesion peak (its own plant, :meth:`ReferenceBatch._halve`),
+friction events, records and divergence reports. The controller (paper-fuzzy over the batch,
+every control sample) is the rig batch's C form of it when that kernel is built
+(``_slipmj_rigbatch``), else the numpy
+:class:`~slipmj.engine.batch_control.VectorSlipController`. The kernel works in place on the
+arrays made here; it returns at each record boundary and event step and when a live run
+stops being finite.
 """
 
 from __future__ import annotations
@@ -17,6 +20,7 @@ from types import ModuleType
 
 import numpy as np
 
+from slipmj import native
 from slipmj.contact import MIN_ROLLING_SPEED
 from slipmj.reference.batch_step import contact_row
 
@@ -68,9 +72,17 @@ def run_native(bt, kernel: ModuleType, o, o5, fs, u, events: dict, chunk_start, 
     law = k.law.vectorized  # type: ignore[attr-defined]
     law_args = (sw, sv, k.loads, mu, k.contacts)
     ctl, sims = bt.ctl, bt.sims
+    # the paper's controller over the batch in C when the rig batch's kernel is built (the
+    # same steps as VectorSlipController.update, tests/test_batch_native.py): its numpy
+    # update is ~0.8 us of the ~1.8 us a simulation-step costs at B = 100
+    rig_kernel = native.kernel("rigbatch") if ctl is not None else None
+    fast = ctl.native(rig_kernel, sims, o5) if rig_kernel is not None else None  # type: ignore[union-attr]
 
     def control() -> None:
-        u[sims] = ctl.update(o[sims], o5[sims])  # type: ignore[union-attr]
+        if fast is not None:
+            fast.update(o, o5, u)
+        else:
+            u[sims] = ctl.update(o[sims], o5[sims])  # type: ignore[union-attr]
 
     def halve(b: int) -> None:
         bt._halve(b, tq[b], o, o5, fs, new, new5, fs1, e_motor, e_creep, e_bear)
