@@ -123,7 +123,12 @@ class SheLaw:
         ``creep_coefficient``, ``reference_load``, ``load_exponent`` (see
         :func:`contact_arrays`). Returns (F, dF/dw) arrays; the same operations in the same
         order as the scalar call, so the values agree with it to round-off (tests)."""
-        w, v = np.broadcast_arrays(np.asarray(slip_velocity, float), np.abs(rolling_speed))
+        # Written for a batch's per-step calls (~25 us at B x 4 = 400): broadcast and mask only
+        # where needed; 1 - u/3 + u^2/27 is g + u^2/27 (the same additions, left to right).
+        w = np.asarray(slip_velocity, float)
+        v = np.abs(rolling_speed)
+        if w.shape != v.shape:
+            w, v = np.broadcast_arrays(w, v)
         v = np.where(v < self.min_rolling_speed, self.min_rolling_speed, v)
         n = np.asarray(normal_load, float)
         k = contact.creep_coefficient * _libm(
@@ -134,13 +139,17 @@ class SheLaw:
             xi = w / v
             u = k * np.abs(xi) / limit
             g = 1.0 - u / 3.0
-            force = np.where(u >= 3.0, limit, limit * u * (1.0 - u / 3.0 + u * u / 27.0))
-            slope = np.where(u >= 3.0, 0.0, k * g * g / v)
+            force = limit * u * (g + u * u / 27.0)
+            slope = k * g * g / v
+        saturated = u >= 3.0
+        if saturated.any():
+            force = np.where(saturated, limit, force)
+            slope = np.where(saturated, 0.0, slope)
+        force = np.copysign(force, xi)
         live = limit > 0.0
-        return (
-            np.where(live, np.copysign(force, xi), 0.0),
-            np.where(live, slope, 0.0),
-        )
+        if np.ndim(force) and np.shape(live) == np.shape(force) and live.all():
+            return force, slope  # (0-d inputs: the arrays np.where gives, as before)
+        return np.where(live, force, 0.0), np.where(live, slope, 0.0)
 
 
 @dataclass(frozen=True)
