@@ -332,27 +332,8 @@ static PyObject *Compliant_run_steps(Compliant *self, PyObject *const *args, Py_
         }
         if (n == next_sample) { /* a controller sample: encoder speeds, last delivered torques */
             next_sample += every;
-            PyObject *st = sample_state(self->state_type, o, t);
-            if (st == NULL)
+            if (call_sampler(sampler, self->state_type, o, t, (double)(k0 + n) * h, cm) < 0)
                 goto fail;
-            PyObject *sa[3] = {NULL, PyFloat_FromDouble((double)(k0 + n) * h), st};
-            if (sa[1] == NULL) {
-                Py_DECREF(st);
-                goto fail;
-            }
-            PyObject *ret =
-                PyObject_Vectorcall(sampler, sa + 1, 2 | PY_VECTORCALL_ARGUMENTS_OFFSET, NULL);
-            Py_DECREF(sa[1]);
-            Py_DECREF(st);
-            PyObject *nu[4];
-            if (ret == NULL)
-                goto fail;
-            int bad = unpack(ret, 4, nu);
-            Py_DECREF(ret);
-            if (bad < 0)
-                goto fail;
-            for (int i = 0; i < 4; i++)
-                replace(&cm[i], nu[i]);
         }
         for (int i = 0; i < 4; i++)
             w[i] = r[i] * o[i] - q[i] * o[4];

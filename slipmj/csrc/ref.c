@@ -13,6 +13,8 @@
 #include <Python.h>
 #include <math.h>
 
+#include "floats.h"
+
 static PyObject *str_call; /* module constants: the interned "__call__" and attribute names */
 enum { NM_omega, NM_omega5, NM__fs, NM_theta, NM_motor_work, NM_creep_dissipation, NM_bearing_dissipation, NM_substeps, NM_steps, NM_time, NM_torque, NM_command, NM_dt, NM_tolerance, NM_envelope, NM_enabled, NM_limit, NM__constants, NM__h_constants, NM_COUNT };
 static const char *const name_text[NM_COUNT] = {"omega", "omega5", "_fs", "theta", "motor_work", "creep_dissipation", "bearing_dissipation", "substeps", "steps", "time", "torque", "command", "dt", "tolerance", "envelope", "enabled", "limit", "_constants", "_h_constants"};
@@ -320,34 +322,6 @@ static int step(Ref *s, const double *t, double h, int depth) {
     }
     s->o5 = n5;
     return 0;
-}
-
-static PyObject *float_list(const double *x, int n) {
-    PyObject *out = PyList_New(n);
-    if (out == NULL) return NULL;
-    for (int i = 0; i < n; i++) {
-        PyObject *f = PyFloat_FromDouble(x[i]);
-        if (f == NULL) {
-            Py_DECREF(out);
-            return NULL;
-        }
-        PyList_SET_ITEM(out, i, f);
-    }
-    return out;
-}
-
-static PyObject *float_tuple(const double *x, int n) {
-    PyObject *out = PyTuple_New(n);
-    if (out == NULL) return NULL;
-    for (int i = 0; i < n; i++) {
-        PyObject *f = PyFloat_FromDouble(x[i]);
-        if (f == NULL) {
-            Py_DECREF(out);
-            return NULL;
-        }
-        PyTuple_SET_ITEM(out, i, f);
-    }
-    return out;
 }
 
 static int set_float(PyObject *o, PyObject *name, double x) {

@@ -279,27 +279,8 @@ static PyObject *Rig_advance(Rig *self, PyObject *const *args, Py_ssize_t nargs)
             o[i] = qvel[k[i]];
         if (n == next_sample) { /* a controller sample: true speeds, last delivered torques */
             next_sample += every;
-            PyObject *st = sample_state(self->state_type, o, t);
-            if (st == NULL)
+            if (call_sampler(sampler, self->state_type, o, t, (double)(k0 + n) * h, u) < 0)
                 goto fail;
-            PyObject *sa[3] = {NULL, PyFloat_FromDouble((double)(k0 + n) * h), st};
-            if (sa[1] == NULL) {
-                Py_DECREF(st);
-                goto fail;
-            }
-            PyObject *cmd =
-                PyObject_Vectorcall(sampler, sa + 1, 2 | PY_VECTORCALL_ARGUMENTS_OFFSET, NULL);
-            Py_DECREF(sa[1]);
-            Py_DECREF(st);
-            PyObject *nu[4];
-            if (cmd == NULL)
-                goto fail;
-            int bad = unpack(cmd, 4, nu);
-            Py_DECREF(cmd);
-            if (bad < 0)
-                goto fail;
-            for (int i = 0; i < 4; i++)
-                replace(&u[i], nu[i]);
             if (!limited) {
                 for (int i = 0; i < 4; i++) {
                     Py_INCREF(u[i]);

@@ -5,6 +5,8 @@
 #define PY_SSIZE_T_CLEAN
 #include <Python.h>
 
+#include "floats.h"
+
 typedef void (*mj_step_fn)(const void *model, void *data);
 
 static inline int to_pointer(PyObject *obj, void **out)
@@ -102,38 +104,6 @@ static inline int unpack_doubles(PyObject *obj, Py_ssize_t n, double *out)
     return rc;
 }
 
-static inline PyObject *float_tuple(const double *x, Py_ssize_t n)
-{
-    PyObject *t = PyTuple_New(n);
-    if (t == NULL)
-        return NULL;
-    for (Py_ssize_t i = 0; i < n; i++) {
-        PyObject *v = PyFloat_FromDouble(x[i]);
-        if (v == NULL) {
-            Py_DECREF(t);
-            return NULL;
-        }
-        PyTuple_SET_ITEM(t, i, v);
-    }
-    return t;
-}
-
-static inline PyObject *float_list(const double *x, Py_ssize_t n)
-{
-    PyObject *t = PyList_New(n);
-    if (t == NULL)
-        return NULL;
-    for (Py_ssize_t i = 0; i < n; i++) {
-        PyObject *v = PyFloat_FromDouble(x[i]);
-        if (v == NULL) {
-            Py_DECREF(t);
-            return NULL;
-        }
-        PyList_SET_ITEM(t, i, v);
-    }
-    return t;
-}
-
 /* A tuple (or list) of the objects in x, new references taken. */
 static inline PyObject *object_seq(PyObject **x, Py_ssize_t n, int list)
 {
@@ -229,6 +199,35 @@ static inline PyObject *sample_state(PyObject *type, const double *o, PyObject *
     PyTuple_SET_ITEM(st, 1, rail);
     PyTuple_SET_ITEM(st, 2, torques);
     return st;
+}
+
+/* One controller sample, as the Python loops take it: ``sampler(time, SampleState(o, t))``,
+   its four commands unpacked into cmd (the objects as returned, replacing the old ones).
+   0, or -1 with the exception set. */
+static inline int call_sampler(PyObject *sampler, PyObject *state_type, const double *o,
+                               PyObject **t, double time, PyObject **cmd)
+{
+    PyObject *st = sample_state(state_type, o, t);
+    if (st == NULL)
+        return -1;
+    PyObject *sa[3] = {NULL, PyFloat_FromDouble(time), st};
+    if (sa[1] == NULL) {
+        Py_DECREF(st);
+        return -1;
+    }
+    PyObject *ret = PyObject_Vectorcall(sampler, sa + 1, 2 | PY_VECTORCALL_ARGUMENTS_OFFSET, NULL);
+    Py_DECREF(sa[1]);
+    Py_DECREF(st);
+    if (ret == NULL)
+        return -1;
+    PyObject *nu[4];
+    int bad = unpack(ret, 4, nu);
+    Py_DECREF(ret);
+    if (bad < 0)
+        return -1;
+    for (int i = 0; i < 4; i++)
+        replace(&cmd[i], nu[i]);
+    return 0;
 }
 
 /* (F, dF/dw) = law(w, V, N, mu, c), V and N given as Python floats. */
