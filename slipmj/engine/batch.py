@@ -72,10 +72,9 @@ def simulate_batch(configs: Sequence, *, nthread: int = 0, telemetry: bool = Tru
     :class:`~slipmj.run.RunResult` per config, in order. ``nthread``: MuJoCo's batch threads
     (0: all CPUs); ``telemetry``: record the controllers' telemetry series (the summaries
     do not use them; a sweep without ``--keep-series`` saves their memory)."""
-    from slipmj.control.traction import telemetry_units
     from slipmj.run.checks import close_summary
     from slipmj.run.metrics import summarize
-    from slipmj.run.result import Failure, Series
+    from slipmj.run.result import Failure, Series, telemetry_series_units
     from slipmj.run.simulate import RunResult, make_run_controller
 
     if not can_batch(configs):
@@ -98,7 +97,7 @@ def simulate_batch(configs: Sequence, *, nthread: int = 0, telemetry: bool = Tru
         series, energy, _status, _message, tele_names, steps, inertias = run.result(b)
         summary, events, derived = summarize(c, series, energy, tele_names, inertias=inertias)
         failure = None if run.exc[b] is None else Failure.from_exception(run.exc[b])
-        units = {f"control_{n}": u for n, u in telemetry_units(controllers[b]).items()}
+        units = telemetry_series_units(controllers[b])
         failure, status, message = close_summary(
             c, summary, series, failure, steps=steps, wall_time_s=wall, solver=c.scenario.method
         )

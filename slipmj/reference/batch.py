@@ -250,10 +250,9 @@ def simulate_reference_batch(configs: Sequence, *, telemetry: bool = True) -> li
     """Run each config as :func:`slipmj.run.simulate` would; one
     :class:`~slipmj.run.RunResult` per config, in order. ``telemetry``: record the
     controller's telemetry series (the summaries do not use them)."""
-    from slipmj.control.traction import telemetry_units
     from slipmj.run.checks import close_summary
     from slipmj.run.metrics import summarize
-    from slipmj.run.result import Series
+    from slipmj.run.result import Series, telemetry_series_units
     from slipmj.run.simulate import RunResult, _rows_to_series, make_plant, make_run_controller
 
     keys = {reference_batch_key(c) for c in configs}
@@ -281,7 +280,7 @@ def simulate_reference_batch(configs: Sequence, *, telemetry: bool = True) -> li
         if run.tele is not None and b in col:
             for j, name in enumerate(names):
                 series[f"control_{name}"] = run.tele[b, :nr, j]
-            units = {f"control_{n}": u for n, u in telemetry_units(run.ctl).items()}
+            units = telemetry_series_units(run.ctl)
         energy = {
             "motor_work": float(run.energy[b, 0]),
             "creep_dissipation": float(run.energy[b, 1]),

@@ -51,6 +51,16 @@ SERIES_UNITS: dict[str, str] = {
 own in its telemetry names or is shown without a unit ("")."""
 
 
+def telemetry_series_units(controller: object) -> dict[str, str]:
+    """Units of a run's ``control_<name>`` series: the controller's own
+    (:func:`slipmj.control.traction.telemetry_units`); {} for no controller."""
+    if controller is None:
+        return {}
+    from slipmj.control.traction import telemetry_units  # run -> control: no cycle at import
+
+    return {f"control_{n}": u for n, u in telemetry_units(controller).items()}
+
+
 class Series(Mapping[str, np.ndarray]):
     """A run's sampled series: a read-only mapping name -> array, rows = samples.
 

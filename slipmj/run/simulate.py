@@ -16,7 +16,6 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from slipmj.contact import slip_target_schedule, slip_targets
-from slipmj.control.traction import telemetry_units
 from slipmj.errors import SimulationDiverged
 from slipmj.motor import motor_envelope
 from slipmj.plant import SNAPSHOT_FIELDS, Plant, SampleState, VisualRecord
@@ -25,7 +24,7 @@ from slipmj.run.checks import close_summary
 from slipmj.run.conditions import plant_event_steps
 from slipmj.run.config import RunConfig
 from slipmj.run.metrics import friction_steps, summarize
-from slipmj.run.result import Failure, RunResult, Series
+from slipmj.run.result import Failure, RunResult, Series, telemetry_series_units
 
 ProgressFn = Callable[[float, float], None]
 LiveFn = Callable[..., None]
@@ -305,7 +304,7 @@ def _step_loop(
             contact_tangent=np.stack([f[2] for f in vis_frames]),
             contact_normal=np.stack([f[3] for f in vis_frames]),
         )
-    units = {f"control_{n}": u for n, u in telemetry_units(sampler).items()} if sampler else {}
+    units = telemetry_series_units(sampler)
     return _LoopOutcome(series, energy, failure, telemetry_names, k, visual, inertias, modes, units)
 
 
